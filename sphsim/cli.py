@@ -1,0 +1,163 @@
+"""Typer commands: parse, call, print. No physics here.
+
+Exit codes: 0 done, 1 run failed (blow-up, internal error), 2 bad input.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import List, Optional
+
+import typer
+
+from .errors import CaseError, RunFailed
+
+app = typer.Typer(add_completion=False, no_args_is_help=True,
+                  help="sphsim: SPH for marine free-surface hydrodynamics (2D).\n\n"
+                       "Exit codes: 0 done, 1 run failed, 2 bad input.")
+_DEBUG = {"on": False}
+
+
+@app.callback()
+def _main(debug: bool = typer.Option(False, "--debug", help="show tracebacks on errors")):
+    _DEBUG["on"] = debug
+
+
+def _guard(fn):
+    """Run a command body: CaseError -> exit 2, RunFailed -> exit 1, no traceback unless --debug."""
+    try:
+        return fn()
+    except CaseError as e:
+        if _DEBUG["on"]:
+            raise
+        typer.echo(f"error: {e.format()}", err=True)
+        raise typer.Exit(2)
+    except RunFailed as e:
+        if _DEBUG["on"]:
+            raise
+        typer.echo(f"error: {e}", err=True)
+        raise typer.Exit(1)
+    except typer.Exit:
+        raise
+    except Exception as e:  # anything else is our bug: say so briefly
+        if _DEBUG["on"]:
+            raise
+        typer.echo(f"internal error: {type(e).__name__}: {e} (run with --debug for the traceback)",
+                   err=True)
+        raise typer.Exit(1)
+
+
+SET_HELP = "override a case key, e.g. --set solver.dx=0.005 (repeatable)"
+
+
+@app.command()
+def run(case: Path = typer.Argument(..., help="case YAML file"),
+        set_: List[str] = typer.Option([], "--set", help=SET_HELP),
+        overwrite: bool = typer.Option(False, "--overwrite", help="replace an existing result file"),
+        resume: bool = typer.Option(False, "--resume", help="continue from the last checkpoint"),
+        quiet: bool = typer.Option(False, "--quiet", "-q", help="print only the final summary")):
+    """Run a case and stream results to NetCDF.
+
+    Example: sphsim run cases/dam_break.yaml --set solver.dx=0.02 --set output.path=db.nc
+    """
+    def body():
+        from .config import load_case
+        from .progress import make_progress
+        from .simulation import Simulation
+
+        c = load_case(case, set_)
+        if overwrite and resume:
+            raise CaseError("--overwrite and --resume exclude each other")
+        sim = Simulation(c, overwrite=overwrite, resume=resume,
+                         log=(lambda m: None) if quiet else (lambda m: typer.echo(m, err=True)))
+        with make_progress(c.solver.end_time, quiet) as prog:
+            sim.progress = prog
+            res = sim.run()
+        n_steps = max(res.steps, 1)
+        typer.echo(f"{res.status}: t = {res.t:.6g} s, {res.steps} steps in {res.wall:.1f} s "
+                   f"({res.steps / max(res.wall, 1e-9):.1f} steps/s, "
+                   f"{res.n_particles * n_steps / max(res.wall, 1e-9):.3g} particle-steps/s; "
+                   f"start-up incl. JIT {res.startup:.1f} s)")
+        typer.echo(f"result: {res.path}")
+        if res.status == "failed":
+            raise RunFailed(res.diagnosis.format() + f"\n  output so far kept in {res.path}")
+        if res.status == "interrupted":
+            raise RunFailed(f"interrupted at t = {res.t:.6g} s; continue with --resume")
+    _guard(body)
+
+
+@app.command()
+def check(case: Path = typer.Argument(..., help="case YAML file"),
+          set_: List[str] = typer.Option([], "--set", help=SET_HELP),
+          quiet: bool = typer.Option(False, "--quiet", "-q", help="only the estimates")):
+    """Validate a case; print the resolved case, particle counts, dt, steps, memory and run time.
+
+    Example: sphsim check cases/dam_break.yaml --set solver.dx=0.02
+    """
+    def body():
+        from .config import case_to_yaml, load_case
+        from .estimate import estimate
+
+        c = load_case(case, set_)
+        if not quiet:
+            typer.echo("# resolved case")
+            typer.echo(case_to_yaml(c))
+        typer.echo(estimate(c).format())
+    _guard(body)
+
+
+@app.command()
+def postprocess(result: Path = typer.Argument(..., help="result .nc file"),
+                out: Optional[Path] = typer.Option(None, "--out", help="output folder "
+                                                   "(default: <result>_post)")):
+    """Compare a result with its reference (Martin & Moyce front, hydrostatic pressure).
+
+    Example: sphsim postprocess dam_break.nc
+    """
+    def body():
+        from .post.run import postprocess as pp
+
+        s = pp(result, out)
+        typer.echo(json.dumps({k: v for k, v in s.items() if k != "files"}, indent=2))
+        for f in s["files"]:
+            typer.echo(f"wrote {f}")
+    _guard(body)
+
+
+@app.command()
+def bench(case: Path = typer.Option(Path(__file__).parent.parent / "cases" / "dam_break.yaml",
+                                    help="case to time"),
+          steps: int = typer.Option(2000, help="steps to time per thread count"),
+          threads: str = typer.Option("1,2", help="comma-separated thread counts"),
+          set_: List[str] = typer.Option([], "--set", help=SET_HELP)):
+    """Time the solver step on a case: steps/s, particle-steps/s, JIT apart.
+
+    Example: sphsim bench --steps 500 --threads 1,2
+    """
+    def body():
+        from .bench import run_bench
+
+        for line in run_bench(case, steps, [int(t) for t in threads.split(",")], set_):
+            typer.echo(line)
+    _guard(body)
+
+
+@app.command()
+def schema():
+    """Print the JSON schema of case files (for editor completion).
+
+    Example: sphsim schema > case.schema.json
+    """
+    from .config import Case
+
+    typer.echo(json.dumps(Case.model_json_schema(), indent=2))
+
+
+def main():  # console script entry point
+    app()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,76 @@
+"""Cost estimate of a case before running it (`sphsim check`)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .particles import KIND_NAMES
+from .scene import build_scene
+
+# Measured with `sphsim bench` on the project's 2-core machine (WCSPH, quartic kernel,
+# dam break dx = 0.01): particle-steps per second on 2 threads; see docs/validation/bench.md.
+PARTICLE_STEPS_PER_SECOND = 2.0e6
+BYTES_PER_PARTICLE = 17 * 8 + 3 * 8 + 64  # arrays + neighbour bins + sort scratch
+BASE_MEMORY = 250e6  # Python, numba, netCDF libraries
+
+
+@dataclass
+class Estimate:
+    counts: dict
+    by_tag: dict
+    dt_rest: float
+    dt_moving: float
+    steps: int
+    memory: float
+    seconds: float
+    c0: float
+    h: float
+    snapshots: int
+    output_bytes: float
+
+    def format(self) -> str:
+        lines = ["# estimate"]
+        lines.append("particles: " + ", ".join(f"{k} {v}" for k, v in self.counts.items()))
+        lines.append("by tag: " + ", ".join(f"{k} {v}" for k, v in self.by_tag.items()))
+        lines.append(f"h = {self.h:.4g} m, c0 = {self.c0:.4g} m/s")
+        lines.append(f"dt: {self.dt_rest:.3g} s at rest, {self.dt_moving:.3g} s at the free-fall "
+                     f"speed sqrt(2 g H)")
+        lines.append(f"steps: about {self.steps}")
+        lines.append(f"memory: about {self.memory / 1e6:.0f} MB")
+        lines.append(f"output: {self.snapshots} snapshots, about {self.output_bytes / 1e6:.1f} MB")
+        lines.append(f"run time: about {_hms(self.seconds)} on 2 cores "
+                     f"(at {PARTICLE_STEPS_PER_SECOND:.2g} particle-steps/s)")
+        return "\n".join(lines)
+
+
+def _hms(s: float) -> str:
+    if s < 120:
+        return f"{s:.0f} s"
+    if s < 7200:
+        return f"{s / 60:.1f} min"
+    return f"{s / 3600:.1f} h"
+
+
+def estimate(case) -> Estimate:
+    scene = build_scene(case)
+    p = scene.particles
+    counts = {KIND_NAMES[k]: int(np.count_nonzero(p.kind == k)) for k in (0, 1)}
+    by_tag = {name: int(np.count_nonzero(p.tag == i)) for i, name in enumerate(p.tags)}
+    so = case.solver
+    vff = math.sqrt(2 * case.g * case.fluid_depth)
+    dt_rest = so.cfl * case.h / case.c0
+    dt_moving = so.cfl * case.h / (case.c0 + vff)
+    if case.physics.viscosity.model == "laminar":
+        lim = so.cfl_viscous * case.h**2 / case.physics.viscosity.nu
+        dt_rest, dt_moving = min(dt_rest, lim), min(dt_moving, lim)
+    dt = so.dt if so.dt is not None else 0.5 * (dt_rest + dt_moving)
+    steps = int(math.ceil(so.end_time / dt))
+    n = p.n
+    snaps = int(so.end_time / case.output.snapshot_interval) + 2
+    per = 4 if case.output.precision == "float32" else 8
+    return Estimate(counts, by_tag, dt_rest, dt_moving, steps,
+                    BASE_MEMORY + BYTES_PER_PARTICLE * n, n * steps / PARTICLE_STEPS_PER_SECOND,
+                    case.c0, case.h, snaps, snaps * n * (6 * per + 1))

@@ -1,0 +1,65 @@
+"""Smoothing kernels with support 2h and their 2D normalisation.
+
+- quartic: Liu & Liu (2003), the seed paper's kernel (used there with h = 1.3 dx),
+  W = 15/(7 pi h^2) (2/3 - 9/8 R^2 + 19/24 R^3 - 5/32 R^4), R = r/h <= 2.
+- wendland: Wendland C2 (Wendland 1995; Dehnen & Aly 2012),
+  W = 7/(4 pi h^2) (1 - R/2)^4 (2R + 1), R <= 2.
+
+Each kernel is a pair of scalar numba functions w(r, h) and dwdr(r, h), inlined into the
+interaction loops that use them; `get_kernel(name)` is the only lookup.
+"""
+
+import math
+
+import numba as nb
+
+SUPPORT = 2.0  # kernel support radius in units of h
+
+
+@nb.njit(cache=True, inline="always")
+def w_quartic(r, h):
+    R = r / h
+    if R >= 2.0:
+        return 0.0
+    return 15.0 / (7.0 * math.pi * h * h) * (2.0 / 3.0 - 9.0 / 8.0 * R * R + 19.0 / 24.0 * R**3
+                                              - 5.0 / 32.0 * R**4)
+
+
+@nb.njit(cache=True, inline="always")
+def dwdr_quartic(r, h):
+    R = r / h
+    if R >= 2.0:
+        return 0.0
+    return 15.0 / (7.0 * math.pi * h**3) * (-9.0 / 4.0 * R + 19.0 / 8.0 * R * R - 5.0 / 8.0 * R**3)
+
+
+@nb.njit(cache=True, inline="always")
+def w_wendland(r, h):
+    R = r / h
+    if R >= 2.0:
+        return 0.0
+    a = 1.0 - 0.5 * R
+    return 7.0 / (4.0 * math.pi * h * h) * a**4 * (2.0 * R + 1.0)
+
+
+@nb.njit(cache=True, inline="always")
+def dwdr_wendland(r, h):
+    R = r / h
+    if R >= 2.0:
+        return 0.0
+    a = 1.0 - 0.5 * R
+    return 7.0 / (4.0 * math.pi * h**3) * (-5.0 * R) * a**3
+
+
+KERNELS = {
+    "quartic": (w_quartic, dwdr_quartic),
+    "wendland": (w_wendland, dwdr_wendland),
+}
+
+
+def get_kernel(name: str):
+    """(w, dwdr) numba functions of the named kernel."""
+    try:
+        return KERNELS[name]
+    except KeyError:
+        raise ValueError(f"unknown kernel '{name}', expected one of {sorted(KERNELS)}") from None

@@ -1,0 +1,1 @@
+"""Post-processing: read a result file and compare it with theory or experiment."""

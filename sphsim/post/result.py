@@ -1,0 +1,40 @@
+"""Open a result file as xarray datasets, with one clear error for a missing or corrupt file."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import xarray as xr
+
+from ..config import Case, case_from_text
+from ..errors import CaseError
+
+
+@dataclass
+class Result:
+    path: Path
+    snapshots: xr.Dataset
+    series: xr.Dataset
+    case: Case
+    status: str
+
+    def close(self):
+        self.snapshots.close()
+        self.series.close()
+
+
+def open_result(path) -> Result:
+    path = Path(path)
+    if not path.exists():
+        raise CaseError(f"result file not found: {path}")
+    try:
+        snaps = xr.open_dataset(path)
+        series = xr.open_dataset(path, group="series")
+    except Exception as e:  # netCDF4/HDF5 raise OSError, ValueError or KeyError on damage
+        raise CaseError(f"{path} is not a readable sphsim result (NetCDF4) file: {e}") from None
+    yaml_text = snaps.attrs.get("case_yaml")
+    if not yaml_text:
+        raise CaseError(f"{path} has no case_yaml attribute: not a sphsim result file")
+    case = case_from_text(yaml_text, source=f"{path}:case_yaml")
+    return Result(path, snaps, series, case, str(snaps.attrs.get("status", "unknown")))

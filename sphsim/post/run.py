@@ -1,0 +1,43 @@
+"""`sphsim postprocess`: pick the comparisons the case asks for, write CSV, JSON and PNG."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+from .dam_break import front_comparison, plot_front
+from .hydrostatic import hydrostatic_comparison
+from .result import open_result
+
+
+def postprocess(path, outdir=None) -> dict:
+    res = open_result(path)
+    try:
+        out = Path(outdir) if outdir else Path(str(path).removesuffix(".nc") + "_post")
+        out.mkdir(parents=True, exist_ok=True)
+        kind = res.case.reference.kind
+        summary = {"result": str(path), "status": res.status, "reference": kind, "files": []}
+        if kind == "martin_moyce" or "front_x" in res.series:
+            cmp = front_comparison(res)
+            with open(out / "front.csv", "w", newline="") as f:
+                w = csv.writer(f)
+                w.writerow(["T", "Z_reference", "Z_sim", "relative_error"])
+                for row in zip(cmp["T"], cmp["Z_reference"], cmp["Z_sim"], cmp["relative_error"]):
+                    w.writerow([f"{v:.6g}" for v in row])
+            slim = {k: v for k, v in cmp.items() if not k.startswith("sim_")}
+            (out / "front.json").write_text(json.dumps(slim, indent=2))
+            plot_front(cmp, out / "front_vs_martin_moyce.png")
+            summary["front"] = {k: slim[k] for k in ("max_abs_relative_error",
+                                                     "mean_abs_relative_error", "T_max")}
+            summary["files"] += [str(out / n) for n in ("front.csv", "front.json",
+                                                        "front_vs_martin_moyce.png")]
+        if kind == "hydrostatic":
+            h = hydrostatic_comparison(res)
+            (out / "hydrostatic.json").write_text(json.dumps(h, indent=2))
+            summary["hydrostatic"] = h
+            summary["files"].append(str(out / "hydrostatic.json"))
+        (out / "summary.json").write_text(json.dumps(summary, indent=2))
+        return summary
+    finally:
+        res.close()

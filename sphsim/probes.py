@@ -1,0 +1,58 @@
+"""Observers measured during the run: energy and mass monitors, the dam-break surge front.
+
+Each observer adds named, unit-carrying columns to the time series; an observer the case
+does not ask for is not built and costs nothing.
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+from .particles import FLUID, LOST
+from .solvers.wcsph import fluid_extremes
+
+
+@nb.njit(cache=True)
+def _energies(x, y, u, v, m, kind, gx, gy):
+    ke = 0.0
+    pe = 0.0
+    mass = 0.0
+    for i in range(x.size):
+        if kind[i] == FLUID:
+            ke += 0.5 * m[i] * (u[i] * u[i] + v[i] * v[i])
+            pe -= m[i] * (gx * x[i] + gy * y[i])
+            mass += m[i]
+        elif kind[i] == LOST:
+            mass += m[i]
+    return ke, pe, mass
+
+
+@nb.njit(cache=True)
+def surge_front(x, kind):
+    """x of the foremost fluid particle [m]."""
+    xm = -np.inf
+    for i in range(x.size):
+        if kind[i] == FLUID and x[i] > xm:
+            xm = x[i]
+    return xm
+
+
+class Observers:
+    def __init__(self, case):
+        self.gx, self.gy = case.physics.gravity
+        self.front = case.probes.surge_front
+        self.fields: dict[str, tuple[str, str]] = {}
+        if self.front:
+            self.fields["front_x"] = ("m", "x of the foremost fluid particle (surge front)")
+
+    def measure(self, state, dt: float) -> dict:
+        p = state.particles
+        ke, pe, mass = _energies(p.x, p.y, p.u, p.v, p.m, p.kind, self.gx, self.gy)
+        vmax, _ = fluid_extremes(p.u, p.v, p.ax, p.ay, p.kind)
+        row = {"time": state.t, "step": state.step, "dt": dt, "kinetic_energy": ke,
+               "potential_energy": pe, "total_mass": mass, "max_velocity": vmax,
+               "particles_lost": float(np.count_nonzero(p.kind == LOST))}
+        if self.front:
+            row["front_x"] = surge_front(p.x, p.kind)
+        return row

@@ -1,0 +1,109 @@
+"""Case -> particles: fluid blocks on a lattice, three layers of wall particles, solid boxes.
+
+Wall particles sit on the lattice continued through the wall (seed §2.2: three layers of
+dummy particles with the properties of the fluid). The fluid is initialised with the
+hydrostatic density of its own block so a tank at rest starts near equilibrium.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .config import Case
+from .neighbours import Grid
+from .particles import BOUNDARY, FLUID, Particles
+from .terms.eos import tait_density
+
+WALL_LAYERS = 3
+
+
+@dataclass
+class Scene:
+    particles: Particles
+    grid: Grid
+    motions: dict  # tag index -> Motion config, for boundaries that move
+    solid_boxes: list  # (x0, x1, y0, y1) of solids fluid may not enter, tank walls included
+
+
+def _lattice(x0, x1, y0, y1, dx):
+    nx = int(round((x1 - x0) / dx))
+    ny = int(round((y1 - y0) / dx))
+    xs = x0 + dx * (0.5 + np.arange(nx))
+    ys = y0 + dx * (0.5 + np.arange(ny))
+    X, Y = np.meshgrid(xs, ys)
+    return X.ravel(), Y.ravel()
+
+
+def tank_walls(L, H, dx, walls, layers=WALL_LAYERS):
+    """Wall particles of the tank [0, L] x [0, H]: {tag: (x, y)}, corners filled."""
+    t = layers * dx
+    y_low = -t if "bottom" in walls else 0.0
+    out = {}
+    if "left" in walls:
+        out["left"] = _lattice(-t, 0.0, y_low, H, dx)
+    if "right" in walls:
+        out["right"] = _lattice(L, L + t, y_low, H, dx)
+    if "bottom" in walls:
+        out["bottom"] = _lattice(0.0, L, -t, 0.0, dx)
+    return out
+
+
+def build_scene(case: Case) -> Scene:
+    dx = case.solver.dx
+    L, H = case.domain.length, case.domain.height
+    rho0 = case.physics.rho0
+    B = rho0 * case.c0**2 / case.physics.gamma
+    gy = case.physics.gravity[1]
+    xs, ys, kinds, tags, rhos = [], [], [], [], []
+    tag_names: list[str] = []
+    motions = {}
+
+    boxes = [(b.x[0], b.x[1], b.y[0], b.y[1]) for b in case.boundaries]
+    for b in case.fluid:
+        x, y = _lattice(b.x[0], b.x[1], b.y[0], b.y[1], dx)
+        keep = np.ones(x.size, bool)
+        tol = 0.5 * dx - 1e-9 * dx
+        for (a0, a1, c0, c1) in boxes:
+            keep &= ~((x > a0 - tol) & (x < a1 + tol) & (y > c0 - tol) & (y < c1 + tol))
+        x, y = x[keep], y[keep]
+        tag_names.append(b.name)
+        depth = np.maximum(b.y[1] - y, 0.0)
+        xs.append(x); ys.append(y); kinds.append(np.full(x.size, FLUID))
+        tags.append(np.full(x.size, len(tag_names) - 1))
+        rhos.append(tait_density(rho0 * (-gy) * depth, rho0, B, case.physics.gamma))
+
+    for name, (x, y) in tank_walls(L, H, dx, case.domain.walls).items():
+        tag_names.append(name)
+        xs.append(x); ys.append(y); kinds.append(np.full(x.size, BOUNDARY))
+        tags.append(np.full(x.size, len(tag_names) - 1)); rhos.append(np.full(x.size, rho0))
+
+    for b in case.boundaries:
+        x, y = _lattice(b.x[0], b.x[1], b.y[0], b.y[1], dx)
+        d = np.minimum.reduce([x - b.x[0], b.x[1] - x, y - b.y[0], b.y[1] - y])
+        keep = d < b.layers * dx
+        x, y = x[keep], y[keep]
+        tag_names.append(b.name)
+        if b.motion.type != "fixed":
+            motions[len(tag_names) - 1] = b.motion
+        xs.append(x); ys.append(y); kinds.append(np.full(x.size, BOUNDARY))
+        tags.append(np.full(x.size, len(tag_names) - 1)); rhos.append(np.full(x.size, rho0))
+
+    x = np.concatenate(xs); y = np.concatenate(ys)
+    kind = np.concatenate(kinds); tag = np.concatenate(tags)
+    m = np.full(x.size, rho0 * dx * dx)
+    parts = Particles.create(x, y, kind, tag, m, np.concatenate(rhos), tag_names)
+
+    h = case.h
+    margin = WALL_LAYERS * dx + 2 * h
+    grid = Grid.around(-margin, L + margin, -margin, H + 2 * h, 2.0 * h)
+    solids = []
+    if "left" in case.domain.walls:
+        solids.append((-np.inf, 0.0, -np.inf, np.inf))
+    if "right" in case.domain.walls:
+        solids.append((L, np.inf, -np.inf, np.inf))
+    if "bottom" in case.domain.walls:
+        solids.append((-np.inf, np.inf, -np.inf, 0.0))
+    return Scene(parts, grid, motions, solids + [(b.x[0], b.x[1], b.y[0], b.y[1])
+                                                 for b in case.boundaries if b.motion.type == "fixed"])

@@ -1,0 +1,199 @@
+"""The simulation loop: motions -> solver.step -> observers -> writers, with health checks.
+
+dt is never clipped to land on an output or end time (outputs are taken at the first step at
+or after their scheduled time, with the actual time recorded), so the trajectory does not
+depend on the output schedule, and a run resumed from a checkpoint follows exactly the steps of
+a run that never stopped.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .config import Case, case_to_yaml
+from .errors import CaseError
+from .health import Diagnosis, HealthCheck
+from .motion import Motions
+from .output import ResultWriter, checkpoint_path, read_checkpoint, write_checkpoint
+from .particles import FLUID, LOST, Particles
+from .probes import Observers
+from .scene import build_scene
+from .solvers import make_solver
+
+DT_GROWTH = 1.1  # dt may grow by at most this factor per step
+
+
+@dataclass
+class State:
+    particles: Particles
+    t: float = 0.0
+    step: int = 0
+    dt: float = 0.0
+
+
+@dataclass
+class RunResult:
+    status: str  # finished | failed | interrupted
+    path: str
+    steps: int
+    t: float
+    wall: float
+    startup: float
+    n_particles: int
+    n_fluid: int
+    diagnosis: Diagnosis | None = None
+    timers: dict = field(default_factory=dict)
+
+    @property
+    def steps_per_second(self) -> float:
+        return self.steps / self.wall if self.wall > 0 else float("nan")
+
+
+def _resume_key(case: Case) -> str:
+    """What must match between a run and its resumption: all but end time and output schedule."""
+    d = case.model_dump(mode="json")
+    d["solver"].pop("end_time")
+    d.pop("output")
+    return repr(d)
+
+
+def initial_dt(case: Case, solver, parts) -> float:
+    stable = solver.stable_dt(parts, case.solver)
+    if case.solver.dt is None:
+        return stable
+    return case.solver.dt
+
+
+def acoustic_dt_limit(case: Case) -> float:
+    """The acoustic limit cfl h / c0 of a fluid at rest: the largest dt a case may fix."""
+    return case.solver.cfl * case.h / case.c0
+
+
+class Simulation:
+    def __init__(self, case: Case, *, overwrite=False, resume=False, progress=None, log=None):
+        self.case = case
+        self.progress = progress
+        self.log = log or (lambda msg: None)
+        so = case.solver
+        if so.dt is not None and so.dt > 2.0 * acoustic_dt_limit(case):
+            raise CaseError(f"solver.dt = {so.dt:g} s is more than twice the acoustic limit "
+                            f"cfl h / c0 = {acoustic_dt_limit(case):.3g} s; the explicit scheme "
+                            "would be unstable (remove solver.dt to use the adaptive step)",
+                            path="solver.dt")
+        self.scene = build_scene(case)
+        self.solver = make_solver(case, self.scene)
+        self.motions = Motions(self.scene.motions)
+        self.solver.attach_motions(self.motions)
+        self.observers = Observers(case)
+        self.ckpt_path = checkpoint_path(case.output.path)
+        self.resumed = resume
+        if resume:
+            arrays, tags, meta = read_checkpoint(self.ckpt_path)
+            if meta.get("resume_key") != _resume_key(case):
+                raise CaseError(f"cannot resume: checkpoint {self.ckpt_path} was written for a "
+                                "different case (only solver.end_time and output.* may change)")
+            parts = Particles.from_state(arrays, tags)
+            self.state = State(parts, float(meta["t"]), int(meta["step"]), float(meta["dt"]))
+            self.next = {k: float(meta[f"next_{k}"]) for k in ("snapshot", "series", "checkpoint")}
+            self.writer = ResultWriter(case.output.path, case, parts, self.observers.fields,
+                                       resume_time=self.state.t)
+        else:
+            self.state = State(self.scene.particles)
+            self.writer = ResultWriter(case.output.path, case, self.scene.particles,
+                                       self.observers.fields, overwrite=overwrite)
+            self.next = {"snapshot": 0.0, "series": 0.0, "checkpoint": case.checkpoint_interval}
+        self.health = None
+
+    # ---------------------------------------------------------------- outputs
+    def _outputs(self, dt: float, force=False) -> None:
+        st, o = self.state, self.case.output
+        t = st.t
+        eps = 1e-12
+        if force or t >= self.next["series"] - eps:
+            row = self.observers.measure(st, dt)
+            row["wall_time"] = time.perf_counter() - self.t_start
+            self.writer.add_row(row)
+            I = o.series_interval
+            self.next["series"] = (math.floor(t / I + eps) + 1) * I if I > 0 else t
+        if force or t >= self.next["snapshot"] - eps:
+            self.writer.write_snapshot(t, st.particles)
+            I = o.snapshot_interval
+            self.next["snapshot"] = (math.floor(t / I + eps) + 1) * I
+        if force or t >= self.next["checkpoint"] - eps:
+            I = self.case.checkpoint_interval
+            self.next["checkpoint"] = (math.floor(t / I + eps) + 1) * I
+            self.checkpoint()
+
+    def checkpoint(self) -> None:
+        extra = {"resume_key": _resume_key(self.case), "case_yaml": case_to_yaml(self.case),
+                 **{f"next_{k}": v for k, v in self.next.items()}}
+        write_checkpoint(self.ckpt_path, self.state, extra)
+
+    # ---------------------------------------------------------------- loop
+    def run(self) -> RunResult:
+        case, st, so = self.case, self.state, self.case.solver
+        parts = st.particles
+        self.t_start = time.perf_counter()
+        fixed = so.dt
+        if not self.resumed:
+            self.solver.prepare(st)
+            st.dt = initial_dt(case, self.solver, parts)
+            self._outputs(st.dt)
+        self.health = HealthCheck(case, self.scene, self.solver.stable_dt(parts, so))
+        t_ready = time.perf_counter()
+        startup = t_ready - self.t_start
+        steps0 = st.step
+        t_warm = None
+        status, diag = "finished", None
+        end = so.end_time
+        last_report = time.perf_counter()
+        try:
+            while st.t < end - 1e-12:
+                dt = st.dt
+                self.solver.step(st, dt)
+                if t_warm is None:
+                    t_warm = time.perf_counter()
+                    startup += t_warm - t_ready
+                stable = self.solver.stable_dt(parts, so)
+                if fixed is None:
+                    st.dt = min(stable, DT_GROWTH * dt)
+                else:
+                    st.dt = fixed
+                if st.step % so.check_every == 0 or st.t >= end - 1e-12:
+                    diag = self.health.check(st, st.dt)
+                    if diag is None and fixed is not None and fixed > 2.0 * stable:
+                        diag = Diagnosis(f"the fixed solver.dt = {fixed:.3g} s is more than twice "
+                                         f"the stable step {stable:.3g} s", st.t, st.step, [],
+                                         "dt too large for the flow: lower solver.dt or remove it")
+                    if diag is not None:
+                        status = "failed"
+                        break
+                self._outputs(dt)
+                now = time.perf_counter()
+                if self.progress is not None:
+                    self.progress(st, now - self.t_start)
+                elif now - last_report > 10.0:
+                    last_report = now
+                    rate = (st.step - steps0) / max(now - t_ready, 1e-9)
+                    self.log(f"t = {st.t:.4g} / {end:g} s, step {st.step}, {rate:.1f} steps/s")
+        except KeyboardInterrupt:
+            status = "interrupted"
+        wall = time.perf_counter() - self.t_start
+        if status == "failed":
+            self.writer.write_snapshot(st.t, parts)
+            self.writer.add_row({**self.observers.measure(st, st.dt), "wall_time": wall})
+            self.writer.set_status("failed: " + diag.what)
+        else:
+            self._outputs(st.dt, force=True)
+            self.writer.set_status("finished" if status == "finished" else
+                                   "interrupted (resume with --resume)")
+        t_loop = t_warm if t_warm is not None else t_ready
+        n_steps = st.step - steps0 - (1 if t_warm is not None else 0)
+        return RunResult(status, str(case.output.path), n_steps, st.t,
+                         time.perf_counter() - t_loop, startup, parts.n,
+                         int(np.count_nonzero(parts.kind != 1)), diag, dict(self.solver.timers))

@@ -1,0 +1,252 @@
+"""Weakly compressible SPH (WCSPH): explicit step, one force evaluation per step.
+
+Rates: continuity (seed eq. 6) with optional delta-SPH diffusion (Molteni & Colagrossi 2009),
+momentum (seed eq. 7) with Monaghan (1992) artificial or Morris (1997) laminar viscosity,
+Tait equation of state, walls by Adami et al. (2012) pressure extrapolation.
+
+Integration: the Verlet scheme of DualSPHysics (Verlet 1967; Monaghan 1989; Crespo et al.
+2015), one force evaluation per step, rates evaluated at the state of level n:
+  v^{n+1} = v^{n-1} + 2 dt a^n,  x^{n+1} = x^n + dt v^n + dt^2/2 a^n,  rho^{n+1} = rho^{n-1} + 2 dt D^n,
+with a forward Euler step (v^{n+1} = v^n + dt a^n, rho likewise) every `EULER_EVERY` steps to
+keep the odd and even levels from decoupling. (Kicking v and rho from the same level, as a
+velocity-Verlet step would, is forward Euler for the acoustic pair and grows without bound.)
+
+The pair loop is built once per option set by `make_rates`; switched-off terms are compiled
+out (the options are closure constants, folded by numba), so they cost nothing.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+import time
+
+import numba as nb
+import numpy as np
+
+from ..kernels import get_kernel
+from ..neighbours import bin_particles
+from ..particles import BOUNDARY, FLUID, LOST
+from ..terms.continuity import continuity_pair
+from ..terms.density_diffusion import (density_diffusion_molteni2009,
+                                       hydrostatic_density_difference)
+from ..terms.eos import tait_pressure_into
+from ..terms.momentum import pressure_pair
+from ..terms.viscosity import viscosity_monaghan1992, viscosity_morris1997
+from ..terms.wall_adami2012 import make_wall_pressure
+
+VISC_CODES = {"none": 0, "artificial": 1, "laminar": 2}
+EULER_EVERY = 40
+
+
+@lru_cache(maxsize=None)
+def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool):
+    """The fluid rates loop for one option set (kernel, viscosity model, density diffusion
+    and its hydrostatic correction)."""
+    dwdr = get_kernel(kernel)[1]
+    VISC = VISC_CODES[viscosity]
+    DIFF = bool(diffusion)
+    HYDRO = bool(hydrostatic)
+
+    @nb.njit(cache=True, parallel=True)
+    def rates(x, y, u, v, rho, p, m, kind, cell, cell_start, nx, h, c0, alpha, nu, delta,
+              gx, gy, rho0, B, gamma, ax, ay, drho):
+        n = x.size
+        h2 = 4.0 * h * h
+        eta2 = 0.01 * h * h
+        hcoef = rho0 * rho0 / (gamma * B)
+        for i in nb.prange(n):
+            if kind[i] != FLUID:
+                ax[i] = 0.0
+                ay[i] = 0.0
+                drho[i] = 0.0
+                continue
+            c = cell[i]
+            rho_i = rho[i]
+            pr_i = p[i] / (rho_i * rho_i)
+            axi = gx
+            ayi = gy
+            dri = 0.0
+            for dyc in range(-1, 2):
+                row = c + dyc * nx
+                for j in range(cell_start[row - 1], cell_start[row + 2]):
+                    dx = x[i] - x[j]
+                    dy = y[i] - y[j]
+                    r2 = dx * dx + dy * dy
+                    if r2 >= h2 or j == i:
+                        continue
+                    r = r2 ** 0.5
+                    F = dwdr(r, h) / r
+                    gwx = dx * F
+                    gwy = dy * F
+                    uij = u[i] - u[j]
+                    vij = v[i] - v[j]
+                    rho_j = rho[j]
+                    vol_j = m[j] / rho_j
+                    dri += continuity_pair(rho_i, vol_j, uij, vij, gwx, gwy)
+                    s = pressure_pair(m[j], pr_i, p[j], rho_j)
+                    if VISC == 1:
+                        s += viscosity_monaghan1992(uij * dx + vij * dy, r2, eta2, h, alpha, c0,
+                                                    rho_i, rho_j, m[j])
+                    axi += s * gwx
+                    ayi += s * gwy
+                    if VISC == 2:
+                        q = viscosity_morris1997(r2 * F, r2, eta2, nu, rho_i, rho_j, m[j])
+                        axi += q * uij
+                        ayi += q * vij
+                    if DIFF:
+                        if kind[j] == FLUID:
+                            dh = 0.0
+                            if HYDRO:
+                                dh = hydrostatic_density_difference(dx, dy, gx, gy, hcoef)
+                            dri += density_diffusion_molteni2009(rho_i, rho_j, dh, r2 * F, r2,
+                                                                 eta2, delta, h, c0, vol_j)
+            ax[i] = axi
+            ay[i] = ayi
+            drho[i] = dri
+
+    return rates
+
+
+@nb.njit(cache=True)
+def _verlet_update(x, y, u, v, rho, u1, v1, rho1, ax, ay, drho, kind, dt, euler):
+    """One Verlet (or Euler, when `euler`) update of the fluid from the rates of level n;
+    (u1, v1, rho1) hold level n-1 on entry and level n on exit."""
+    half_dt2 = 0.5 * dt * dt
+    for i in range(x.size):
+        if kind[i] != FLUID:
+            continue
+        x[i] += dt * u[i] + half_dt2 * ax[i]
+        y[i] += dt * v[i] + half_dt2 * ay[i]
+        if euler:
+            un = u[i] + dt * ax[i]
+            vn = v[i] + dt * ay[i]
+            rn = rho[i] + dt * drho[i]
+        else:
+            un = u1[i] + 2.0 * dt * ax[i]
+            vn = v1[i] + 2.0 * dt * ay[i]
+            rn = rho1[i] + 2.0 * dt * drho[i]
+        u1[i] = u[i]
+        v1[i] = v[i]
+        rho1[i] = rho[i]
+        u[i] = un
+        v[i] = vn
+        rho[i] = rn
+
+
+@nb.njit(cache=True)
+def fluid_extremes(u, v, ax, ay, kind):
+    """(max |v|, max |a|) over fluid particles."""
+    vmax = 0.0
+    amax = 0.0
+    for i in range(u.size):
+        if kind[i] == FLUID:
+            s = u[i] * u[i] + v[i] * v[i]
+            a = ax[i] * ax[i] + ay[i] * ay[i]
+            if s > vmax:
+                vmax = s
+            if a > amax:
+                amax = a
+    return vmax ** 0.5, amax ** 0.5
+
+
+class WCSPH:
+    """Explicit weakly compressible step; holds the compiled loops and the neighbour grid."""
+
+    name = "wcsph"
+    force_evaluations_per_step = 1
+
+    def __init__(self, case, scene):
+        ph, so = case.physics, case.solver
+        self.grid = scene.grid
+        self.h = case.h
+        self.c0 = case.c0
+        self.rho0 = ph.rho0
+        self.gamma = ph.gamma
+        self.B = ph.rho0 * self.c0**2 / ph.gamma
+        self.gx, self.gy = ph.gravity
+        visc = ph.viscosity
+        self.alpha = visc.alpha if visc.model == "artificial" else 0.0
+        self.nu = visc.nu if visc.model == "laminar" else 0.0
+        dd = ph.density_diffusion
+        self.delta = dd.delta if dd.enabled and dd.delta > 0 else 0.0
+        self.rates = make_rates(so.kernel, visc.model, self.delta > 0,
+                                self.delta > 0 and dd.hydrostatic_correction)
+        has_boundary = bool(np.any(scene.particles.kind == BOUNDARY))
+        self.wall_pressure = make_wall_pressure(so.kernel) if has_boundary else None
+        self.motions = None
+        self.cell = None
+        self.cell_start = None
+        self.timers = {"neighbours": 0.0, "walls": 0.0, "rates": 0.0, "integrate": 0.0}
+
+    def attach_motions(self, motions):
+        self.motions = motions if motions else None
+
+    def rebin(self, parts) -> np.ndarray:
+        """Sort particles by cell; a particle that left the grid becomes LOST. Returns lost ids."""
+        g = self.grid
+        active = parts.kind != LOST
+        perm, cs, cell, outside = bin_particles(parts.x, parts.y, active, g.xmin, g.ymin, g.size,
+                                                g.nx, g.ny)
+        parts.reorder(perm)
+        self.cell, self.cell_start = cell, cs
+        newly = np.flatnonzero(outside)
+        if newly.size:
+            parts.kind[newly] = LOST
+            parts.u[newly] = 0.0; parts.v[newly] = 0.0
+            parts.u1[newly] = 0.0; parts.v1[newly] = 0.0
+            parts.ax[newly] = 0.0; parts.ay[newly] = 0.0; parts.drho[newly] = 0.0
+        return parts.id[newly]
+
+    def evaluate(self, parts) -> np.ndarray:
+        """Rebin, wall pressure, fluid rates at the current state; returns ids that were lost."""
+        t0 = time.perf_counter()
+        lost = self.rebin(parts)
+        t1 = time.perf_counter()
+        tait_pressure_into(parts.rho, parts.p, parts.kind, self.rho0, self.B, self.gamma, FLUID)
+        if self.wall_pressure is not None:
+            self.wall_pressure(parts.x, parts.y, parts.rho, parts.p, parts.kind, parts.bax,
+                               parts.bay, self.cell, self.cell_start, self.grid.nx, self.h,
+                               self.gx, self.gy, self.rho0, self.B, self.gamma)
+        t2 = time.perf_counter()
+        self.rates(parts.x, parts.y, parts.u, parts.v, parts.rho, parts.p, parts.m, parts.kind,
+                   self.cell, self.cell_start, self.grid.nx, self.h, self.c0, self.alpha, self.nu,
+                   self.delta, self.gx, self.gy, self.rho0, self.B, self.gamma, parts.ax,
+                   parts.ay, parts.drho)
+        t3 = time.perf_counter()
+        self.timers["neighbours"] += t1 - t0
+        self.timers["walls"] += t2 - t1
+        self.timers["rates"] += t3 - t2
+        return lost
+
+    def prepare(self, state) -> np.ndarray:
+        """First force evaluation of a fresh run."""
+        if self.motions:
+            self.motions.apply(state.particles, state.t)
+        p = state.particles
+        p.u1[:] = p.u; p.v1[:] = p.v; p.rho1[:] = p.rho
+        return self.evaluate(p)
+
+    def step(self, state, dt: float) -> np.ndarray:
+        """Advance state by dt from the rates at its current level, then evaluate the rates of
+        the new level; returns the ids of particles lost in this step."""
+        parts = state.particles
+        t0 = time.perf_counter()
+        _verlet_update(parts.x, parts.y, parts.u, parts.v, parts.rho, parts.u1, parts.v1,
+                       parts.rho1, parts.ax, parts.ay, parts.drho, parts.kind, dt,
+                       state.step % EULER_EVERY == 0)
+        if self.motions:
+            self.motions.apply(parts, state.t + dt)
+        state.t += dt
+        state.step += 1
+        self.timers["integrate"] += time.perf_counter() - t0
+        return self.evaluate(parts)
+
+    def stable_dt(self, parts, so) -> float:
+        """Largest dt allowed by the acoustic CFL, force and viscous limits (Monaghan 1992)."""
+        vmax, amax = fluid_extremes(parts.u, parts.v, parts.ax, parts.ay, parts.kind)
+        dt = so.cfl * self.h / (self.c0 + vmax)
+        if amax > 0:
+            dt = min(dt, so.cfl_force * np.sqrt(self.h / amax))
+        if self.nu > 0:
+            dt = min(dt, so.cfl_viscous * self.h**2 / self.nu)
+        return float(dt)

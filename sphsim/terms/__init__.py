@@ -1,0 +1,1 @@
+"""Physical terms, one file each; every pair formula lives in exactly one place."""

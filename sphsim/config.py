@@ -147,6 +147,8 @@ class Solver(_Model):
 
 class Probes(_Model):
     surge_front: bool = _f(False, "", "record the x of the foremost fluid particle (dam-break front)")
+    boundary_forces: bool = _f(
+        False, "", "record the force per unit length of the fluid on each boundary tag")
 
 
 class Output(_Model):

@@ -27,6 +27,7 @@ solver:
   end_time: 1.0
 probes:
   surge_front: true
+  boundary_forces: true
 output:
   path: dam_break.nc
   snapshot_interval: 0.05

@@ -24,6 +24,8 @@ solver:
   dx: 0.0125
   kernel: quartic
   end_time: 2.0
+probes:
+  boundary_forces: true
 output:
   path: hydrostatic.nc
   snapshot_interval: 0.1

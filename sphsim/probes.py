@@ -45,8 +45,17 @@ class Observers:
         self.fields: dict[str, tuple[str, str]] = {}
         if self.front:
             self.fields["front_x"] = ("m", "x of the foremost fluid particle (surge front)")
+        self.tags: list[str] = []
+        if case.probes.boundary_forces:
+            from .scene import build_tag_names
+            self.tags = [t for t, is_boundary in build_tag_names(case) if is_boundary]
+            for t in self.tags:
+                for part, what in (("pressure", "pressure"), ("viscous", "viscous")):
+                    for ax in "xy":
+                        self.fields[f"force_{part}_{ax}_{t}"] = (
+                            "N m-1", f"{ax} force per unit length of the fluid on '{t}', {what} part")
 
-    def measure(self, state, dt: float) -> dict:
+    def measure(self, state, dt: float, solver=None) -> dict:
         p = state.particles
         ke, pe, mass = _energies(p.x, p.y, p.u, p.v, p.m, p.kind, self.gx, self.gy)
         vmax, _ = fluid_extremes(p.u, p.v, p.ax, p.ay, p.kind)
@@ -55,4 +64,14 @@ class Observers:
                "particles_lost": float(np.count_nonzero(p.kind == LOST))}
         if self.front:
             row["front_x"] = surge_front(p.x, p.kind)
+        if self.tags and solver is not None:
+            f = solver.boundary_force
+            for k, t in enumerate(p.tags):
+                if t not in self.tags:
+                    continue
+                sel = p.tag == k
+                row[f"force_pressure_x_{t}"] = float(f["px"][sel].sum())
+                row[f"force_pressure_y_{t}"] = float(f["py"][sel].sum())
+                row[f"force_viscous_x_{t}"] = float(f["vx"][sel].sum())
+                row[f"force_viscous_y_{t}"] = float(f["vy"][sel].sum())
         return row

@@ -50,6 +50,13 @@ def tank_walls(L, H, dx, walls, layers=WALL_LAYERS):
     return out
 
 
+def build_tag_names(case: Case) -> list[tuple[str, bool]]:
+    """(tag, is_boundary) in the order build_scene numbers them."""
+    walls = [w for w in ("left", "right", "bottom") if w in case.domain.walls]
+    return ([(b.name, False) for b in case.fluid] + [(w, True) for w in walls]
+            + [(b.name, True) for b in case.boundaries])
+
+
 def build_scene(case: Case) -> Scene:
     dx = case.solver.dx
     L, H = case.domain.length, case.domain.height
@@ -74,7 +81,11 @@ def build_scene(case: Case) -> Scene:
         tags.append(np.full(x.size, len(tag_names) - 1))
         rhos.append(tait_density(rho0 * (-gy) * depth, rho0, B, case.physics.gamma))
 
-    for name, (x, y) in tank_walls(L, H, dx, case.domain.walls).items():
+    walls = tank_walls(L, H, dx, case.domain.walls)
+    for name in ("left", "right", "bottom"):
+        if name not in walls:
+            continue
+        x, y = walls[name]
         tag_names.append(name)
         xs.append(x); ys.append(y); kinds.append(np.full(x.size, BOUNDARY))
         tags.append(np.full(x.size, len(tag_names) - 1)); rhos.append(np.full(x.size, rho0))

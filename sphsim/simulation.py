@@ -115,7 +115,7 @@ class Simulation:
         t = st.t
         eps = 1e-12
         if force or t >= self.next["series"] - eps:
-            row = self.observers.measure(st, dt)
+            row = self.observers.measure(st, dt, self.solver)
             row["wall_time"] = time.perf_counter() - self.t_start
             self.writer.add_row(row)
             I = o.series_interval
@@ -186,7 +186,7 @@ class Simulation:
         wall = time.perf_counter() - self.t_start
         if status == "failed":
             self.writer.write_snapshot(st.t, parts)
-            self.writer.add_row({**self.observers.measure(st, st.dt), "wall_time": wall})
+            self.writer.add_row({**self.observers.measure(st, st.dt, self.solver), "wall_time": wall})
             self.writer.set_status("failed: " + diag.what)
         else:
             self._outputs(st.dt, force=True)

@@ -2,8 +2,10 @@
 
 Z = x_front / a against T = t sqrt(2 g / a) (n^2 = 2: column height 2a). The simulated front
 (the foremost fluid particle, recorded during the run) is interpolated at each experimental T;
-the table gives the relative error there. No time shift is applied: the experiment's gate
-takes a finite time to open, so an instantly released column runs slightly ahead of it.
+the table gives the relative error there, both as is and with the experimental time shifted by
+GATE_SHIFT: the experiment's gate took a finite time to open, so an instantly released column
+runs ahead of it; the shift of T by about +0.175 is the one commonly applied (noted with the
+reference data, after the PySPH and DualSPHysics validations).
 """
 
 from __future__ import annotations
@@ -11,6 +13,8 @@ from __future__ import annotations
 import numpy as np
 
 from .reference import martin_moyce_front
+
+GATE_SHIFT = 0.175
 
 
 def front_comparison(res, t_max_nondim: float | None = None) -> dict:
@@ -34,12 +38,18 @@ def front_comparison(res, t_max_nondim: float | None = None) -> dict:
     T_ref, Z_ref = T_ref[use], Z_ref[use]
     Z_at = np.interp(T_ref, T_sim, Z_sim)
     rel = (Z_at - Z_ref) / Z_ref
+    Z_shift = np.interp(T_ref - GATE_SHIFT, T_sim, Z_sim)
+    rel_shift = (Z_shift - Z_ref) / Z_ref
     return {
         "case": case.name, "dx": case.solver.dx, "column_width": a, "reference": source,
         "T": T_ref.tolist(), "Z_reference": Z_ref.tolist(), "Z_sim": Z_at.tolist(),
         "relative_error": rel.tolist(),
         "max_abs_relative_error": float(np.max(np.abs(rel))) if rel.size else float("nan"),
         "mean_abs_relative_error": float(np.mean(np.abs(rel))) if rel.size else float("nan"),
+        "gate_shift": GATE_SHIFT, "Z_sim_gate_shifted": Z_shift.tolist(),
+        "relative_error_gate_shifted": rel_shift.tolist(),
+        "max_abs_relative_error_gate_shifted": float(np.max(np.abs(rel_shift))) if rel.size
+        else float("nan"),
         "T_max": float(T_ref.max()) if T_ref.size else float("nan"),
         "sim_T": T_sim.tolist(), "sim_Z": Z_sim.tolist(),
     }
@@ -52,6 +62,8 @@ def plot_front(cmp: dict, path) -> None:
 
     fig, ax = plt.subplots(figsize=(6, 4))
     ax.plot(cmp["sim_T"], cmp["sim_Z"], "-", label=f"sphsim (dx = {cmp['dx']:g} m)")
+    ax.plot(np.asarray(cmp["sim_T"]) + cmp["gate_shift"], cmp["sim_Z"], "--", alpha=0.7,
+            label=f"sphsim, T + {cmp['gate_shift']} (gate opening)")
     ax.plot(cmp["T"], cmp["Z_reference"], "o", mfc="none", label="Martin & Moyce (1952)")
     ax.set_xlabel(r"$T = t\sqrt{2g/a}$")
     ax.set_ylabel(r"$Z = x_{front}/a$")

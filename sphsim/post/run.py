@@ -22,14 +22,17 @@ def postprocess(path, outdir=None) -> dict:
             cmp = front_comparison(res)
             with open(out / "front.csv", "w", newline="") as f:
                 w = csv.writer(f)
-                w.writerow(["T", "Z_reference", "Z_sim", "relative_error"])
-                for row in zip(cmp["T"], cmp["Z_reference"], cmp["Z_sim"], cmp["relative_error"]):
+                w.writerow(["T", "Z_reference", "Z_sim", "relative_error", "Z_sim_gate_shifted",
+                            "relative_error_gate_shifted"])
+                for row in zip(cmp["T"], cmp["Z_reference"], cmp["Z_sim"], cmp["relative_error"],
+                               cmp["Z_sim_gate_shifted"], cmp["relative_error_gate_shifted"]):
                     w.writerow([f"{v:.6g}" for v in row])
             slim = {k: v for k, v in cmp.items() if not k.startswith("sim_")}
             (out / "front.json").write_text(json.dumps(slim, indent=2))
             plot_front(cmp, out / "front_vs_martin_moyce.png")
             summary["front"] = {k: slim[k] for k in ("max_abs_relative_error",
-                                                     "mean_abs_relative_error", "T_max")}
+                                                     "mean_abs_relative_error",
+                                                     "max_abs_relative_error_gate_shifted", "T_max")}
             summary["files"] += [str(out / n) for n in ("front.csv", "front.json",
                                                         "front_vs_martin_moyce.png")]
         if kind == "hydrostatic":

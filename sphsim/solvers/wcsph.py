@@ -39,17 +39,63 @@ EULER_EVERY = 40
 
 
 @lru_cache(maxsize=None)
-def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool):
-    """The fluid rates loop for one option set (kernel, viscosity model, density diffusion
-    and its hydrostatic correction)."""
+def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, forces: bool):
+    """The rates loop for one option set (kernel, viscosity model, density diffusion and its
+    hydrostatic correction, forces on boundaries).
+
+    With `forces`, boundary particles gather the same pair terms from their fluid neighbours,
+    so the force on a boundary particle w, m_w sum_f (...) grad_w W_wf, is exactly minus the
+    sum of the forces it exerts on the fluid (pressure and viscous parts kept apart)."""
     dwdr = get_kernel(kernel)[1]
     VISC = VISC_CODES[viscosity]
     DIFF = bool(diffusion)
     HYDRO = bool(hydrostatic)
+    FORCES = bool(forces)
+
+    @nb.njit(cache=True, inline="always")
+    def _boundary_force(i, x, y, u, v, rho, p, m, kind, cell, cell_start, nx, h, h2, eta2, c0,
+                        alpha, nu, fpx, fpy, fvx, fvy):
+        c = cell[i]
+        rho_i = rho[i]
+        pr_i = p[i] / (rho_i * rho_i)
+        px = 0.0
+        py = 0.0
+        vx = 0.0
+        vy = 0.0
+        for dyc in range(-1, 2):
+            row = c + dyc * nx
+            for j in range(cell_start[row - 1], cell_start[row + 2]):
+                if kind[j] != FLUID:
+                    continue
+                dx = x[i] - x[j]
+                dy = y[i] - y[j]
+                r2 = dx * dx + dy * dy
+                if r2 >= h2:
+                    continue
+                r = r2 ** 0.5
+                F = dwdr(r, h) / r
+                s = pressure_pair(m[j], pr_i, p[j], rho[j])
+                px += s * dx * F
+                py += s * dy * F
+                uij = u[i] - u[j]
+                vij = v[i] - v[j]
+                if VISC == 1:
+                    q = viscosity_monaghan1992(uij * dx + vij * dy, r2, eta2, h, alpha, c0,
+                                               rho_i, rho[j], m[j])
+                    vx += q * dx * F
+                    vy += q * dy * F
+                if VISC == 2:
+                    q = viscosity_morris1997(r2 * F, r2, eta2, nu, rho_i, rho[j], m[j])
+                    vx += q * uij
+                    vy += q * vij
+        fpx[i] = m[i] * px
+        fpy[i] = m[i] * py
+        fvx[i] = m[i] * vx
+        fvy[i] = m[i] * vy
 
     @nb.njit(cache=True, parallel=True)
     def rates(x, y, u, v, rho, p, m, kind, cell, cell_start, nx, h, c0, alpha, nu, delta,
-              gx, gy, rho0, B, gamma, ax, ay, drho):
+              gx, gy, rho0, B, gamma, ax, ay, drho, fpx, fpy, fvx, fvy):
         n = x.size
         h2 = 4.0 * h * h
         eta2 = 0.01 * h * h
@@ -59,6 +105,9 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool):
                 ax[i] = 0.0
                 ay[i] = 0.0
                 drho[i] = 0.0
+                if FORCES and kind[i] == BOUNDARY:
+                    _boundary_force(i, x, y, u, v, rho, p, m, kind, cell, cell_start, nx, h,
+                                    h2, eta2, c0, alpha, nu, fpx, fpy, fvx, fvy)
                 continue
             c = cell[i]
             rho_i = rho[i]
@@ -169,8 +218,12 @@ class WCSPH:
         self.nu = visc.nu if visc.model == "laminar" else 0.0
         dd = ph.density_diffusion
         self.delta = dd.delta if dd.enabled and dd.delta > 0 else 0.0
+        self.forces = bool(case.probes.boundary_forces)
         self.rates = make_rates(so.kernel, visc.model, self.delta > 0,
-                                self.delta > 0 and dd.hydrostatic_correction)
+                                self.delta > 0 and dd.hydrostatic_correction, self.forces)
+        n = scene.particles.n
+        shape = n if self.forces else 1
+        self.boundary_force = {k: np.zeros(shape) for k in ("px", "py", "vx", "vy")}
         has_boundary = bool(np.any(scene.particles.kind == BOUNDARY))
         self.wall_pressure = make_wall_pressure(so.kernel) if has_boundary else None
         self.motions = None
@@ -211,7 +264,7 @@ class WCSPH:
         self.rates(parts.x, parts.y, parts.u, parts.v, parts.rho, parts.p, parts.m, parts.kind,
                    self.cell, self.cell_start, self.grid.nx, self.h, self.c0, self.alpha, self.nu,
                    self.delta, self.gx, self.gy, self.rho0, self.B, self.gamma, parts.ax,
-                   parts.ay, parts.drho)
+                   parts.ay, parts.drho, *self.boundary_force.values())
         t3 = time.perf_counter()
         self.timers["neighbours"] += t1 - t0
         self.timers["walls"] += t2 - t1

@@ -7,17 +7,44 @@ the only entry point the rest of sphsim uses: it returns a validated, resolved `
 
 from __future__ import annotations
 
+import difflib
 import math
+import typing
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (BaseModel, BeforeValidator, ConfigDict, Field, ValidationError,
+                      field_validator, model_validator)
 
 from .errors import CaseError
 
-Pos = Annotated[float, Field(gt=0)]
-NonNeg = Annotated[float, Field(ge=0)]
+
+def _not_bool(v: Any) -> Any:
+    """YAML reads true/false/yes/no/on/off as booleans; pydantic would turn them into 1 and 0."""
+    if isinstance(v, bool):
+        raise ValueError("expected a number, not true/false")
+    return v
+
+
+Float = Annotated[float, BeforeValidator(_not_bool)]
+Int = Annotated[int, BeforeValidator(_not_bool)]
+Pos = Annotated[Float, Field(gt=0)]
+NonNeg = Annotated[Float, Field(ge=0)]
+Range = tuple[Float, Float]
+
+# limits that keep a case from exhausting memory or overflowing the estimates
+MAX_PARTICLES = 5e7
+MAX_STEPS = 1e15
+MAX_SNAPSHOTS = 1e9
+MAX_VALUES = 100_000  # scalars and containers in a case, aliases expanded
+
+
+def _ordered_range(k: str, v: tuple[float, float]) -> tuple[float, float]:
+    a, b = v
+    if not b > a:
+        raise ValueError(f"{k} must be [low, high] with high > low, got [{a}, {b}]")
+    return v
 
 
 def _f(default: Any, unit: str, description: str, **kw) -> Any:
@@ -27,7 +54,8 @@ def _f(default: Any, unit: str, description: str, **kw) -> Any:
 
 
 class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+    # allow_inf_nan=False: .nan / .inf are rejected with "Input should be a finite number"
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, allow_inf_nan=False)
 
 
 class Domain(_Model):
@@ -43,23 +71,20 @@ class FluidBlock(_Model):
     """A rectangle of fluid filled on a square lattice of spacing solver.dx."""
 
     name: str = _f("fluid", "", "name of the block")
-    x: tuple[float, float] = _f(..., "m", "x range [x0, x1] of the block")
-    y: tuple[float, float] = _f(..., "m", "y range [y0, y1] of the block")
+    x: Range = _f(..., "m", "x range [x0, x1] of the block")
+    y: Range = _f(..., "m", "y range [y0, y1] of the block")
 
-    @model_validator(mode="after")
-    def _ordered(self):
-        for k in ("x", "y"):
-            a, b = getattr(self, k)
-            if not b > a:
-                raise ValueError(f"{k} must be [low, high] with high > low, got [{a}, {b}]")
-        return self
+    @field_validator("x", "y")
+    @classmethod
+    def _ordered(cls, v, info):
+        return _ordered_range(info.field_name, v)
 
 
 class Motion(_Model):
     """Prescribed rigid motion of a boundary: fixed, constant velocity, or sinusoidal."""
 
     type: Literal["fixed", "constant", "sinusoidal"] = _f("fixed", "", "kind of motion")
-    velocity: tuple[float, float] = _f((0.0, 0.0), "m/s", "velocity (u, v) for type=constant")
+    velocity: Range = _f((0.0, 0.0), "m/s", "velocity (u, v) for type=constant")
     axis: Literal["x", "y"] = _f("x", "", "direction of a sinusoidal motion")
     amplitude: NonNeg = _f(0.0, "m", "displacement amplitude A of x(t) = A sin(omega t)")
     omega: NonNeg = _f(0.0, "rad/s", "angular frequency of a sinusoidal motion")
@@ -70,19 +95,16 @@ class Boundary(_Model):
     """A solid rectangle of boundary particles (an obstacle, a paddle), optionally moving."""
 
     name: str = _f(..., "", "boundary tag; recorded with every particle of it")
-    x: tuple[float, float] = _f(..., "m", "x range of the solid rectangle")
-    y: tuple[float, float] = _f(..., "m", "y range of the solid rectangle")
-    layers: Annotated[int, Field(ge=1, le=1000)] = _f(
+    x: Range = _f(..., "m", "x range of the solid rectangle")
+    y: Range = _f(..., "m", "y range of the solid rectangle")
+    layers: Annotated[Int, Field(ge=1, le=1000)] = _f(
         3, "", "particle layers inside the outline (3 as in the seed paper; large fills it)")
     motion: Motion = Field(default_factory=Motion, description="prescribed motion")
 
-    @model_validator(mode="after")
-    def _ordered(self):
-        for k in ("x", "y"):
-            a, b = getattr(self, k)
-            if not b > a:
-                raise ValueError(f"{k} must be [low, high] with high > low, got [{a}, {b}]")
-        return self
+    @field_validator("x", "y")
+    @classmethod
+    def _ordered(cls, v, info):
+        return _ordered_range(info.field_name, v)
 
 
 class Viscosity(_Model):
@@ -97,13 +119,13 @@ class DensityDiffusion(_Model):
     """delta-SPH density diffusion (Molteni & Colagrossi 2009; Fourtakis et al. 2019 correction)."""
 
     enabled: bool = _f(True, "", "add the density diffusion term to continuity")
-    delta: Annotated[float, Field(ge=0, le=1)] = _f(0.1, "", "delta coefficient")
+    delta: Annotated[Float, Field(ge=0, le=1)] = _f(0.1, "", "delta coefficient")
     hydrostatic_correction: bool = _f(
         True, "", "subtract the hydrostatic density difference (Fourtakis et al. 2019)")
 
 
 class Physics(_Model):
-    gravity: tuple[float, float] = _f((0.0, -9.81), "m/s^2", "gravitational acceleration (gx, gy)")
+    gravity: Range = _f((0.0, -9.81), "m/s^2", "gravitational acceleration (gx, gy)")
     rho0: Pos = _f(1000.0, "kg/m^3", "rest density of the fluid")
     sound_speed_factor: Pos = _f(
         10.0, "", "artificial speed of sound c0 as a multiple of sqrt(g H), H the deepest fluid")
@@ -118,31 +140,30 @@ class Solver(_Model):
     dx: Pos = _f(..., "m", "initial particle spacing")
     kernel: Literal["quartic", "wendland"] = _f(
         "quartic", "", "smoothing kernel: Liu & Liu quartic (seed) or Wendland C2; support 2h")
-    h_factor: Annotated[float, Field(ge=1.0, le=2.0)] = _f(1.3, "", "smoothing length h / dx")
-    cfl: Annotated[float, Field(gt=0, le=1)] = _f(
+    h_factor: Annotated[Float, Field(ge=1.0, le=2.0)] = _f(1.3, "", "smoothing length h / dx")
+    cfl: Annotated[Float, Field(gt=0, le=1)] = _f(
         0.2, "", "acoustic CFL number: dt <= cfl h / (c0 + max|v|)")
-    cfl_force: Annotated[float, Field(gt=0, le=1)] = _f(
+    cfl_force: Annotated[Float, Field(gt=0, le=1)] = _f(
         0.25, "", "force limit: dt <= cfl_force sqrt(h / max|a|)")
-    cfl_viscous: Annotated[float, Field(gt=0, le=1)] = _f(
+    cfl_viscous: Annotated[Float, Field(gt=0, le=1)] = _f(
         0.125, "", "viscous limit: dt <= cfl_viscous h^2 / nu")
-    dt: float | None = _f(None, "s", "fixed time step instead of the adaptive one (checked against the limits)")
+    dt: Pos | None = _f(None, "s", "fixed time step instead of the adaptive one (checked against the limits)")
     end_time: Pos = _f(..., "s", "simulated time to run")
-    check_every: Annotated[int, Field(ge=1)] = _f(10, "steps", "blow-up checks every this many steps")
-    density_range: tuple[float, float] = _f(
+    check_every: Annotated[Int, Field(ge=1)] = _f(10, "steps", "blow-up checks every this many steps")
+    density_range: Range = _f(
         (0.8, 1.25), "", "allowed fluid density / rho0; outside it the run stops")
-    max_lost_fraction: Annotated[float, Field(ge=0, le=1)] = _f(
+    max_lost_fraction: Annotated[Float, Field(ge=0, le=1)] = _f(
         0.01, "", "fraction of fluid particles allowed to leave the domain before the run stops")
-    dt_floor_fraction: Annotated[float, Field(gt=0, lt=1)] = _f(
+    dt_floor_fraction: Annotated[Float, Field(gt=0, lt=1)] = _f(
         1e-3, "", "the run stops when dt falls below this fraction of the initial dt")
 
-    @model_validator(mode="after")
-    def _checks(self):
-        lo, hi = self.density_range
+    @field_validator("density_range")
+    @classmethod
+    def _density_range(cls, v):
+        lo, hi = v
         if not (0 < lo < 1 < hi):
             raise ValueError(f"density_range must satisfy 0 < low < 1 < high, got [{lo}, {hi}]")
-        if self.dt is not None and not self.dt > 0:
-            raise ValueError(f"dt must be > 0 when given, got {self.dt}")
-        return self
+        return v
 
 
 class Probes(_Model):
@@ -155,7 +176,7 @@ class Output(_Model):
     path: str = _f("result.nc", "", "NetCDF result file (relative to the working directory)")
     snapshot_interval: Pos = _f(0.05, "s", "simulated time between particle snapshots")
     series_interval: NonNeg = _f(0.0, "s", "simulated time between time-series rows (0: every step)")
-    checkpoint_interval: float | None = _f(
+    checkpoint_interval: Pos | None = _f(
         None, "s", "simulated time between checkpoints (default: the snapshot interval)")
     precision: Literal["float32", "float64"] = _f("float32", "", "precision of snapshot fields")
     flush_seconds: Pos = _f(5.0, "s (wall)", "time-series rows are flushed to disk at least this often")
@@ -165,8 +186,8 @@ class Reference(_Model):
     """What postprocess compares the run with."""
 
     kind: Literal["none", "hydrostatic", "martin_moyce"] = _f("none", "", "reference solution")
-    column_width: float | None = _f(None, "m", "dam-break column width a (Martin & Moyce)")
-    column_height: float | None = _f(None, "m", "dam-break column height (2a for n^2 = 2)")
+    column_width: Pos | None = _f(None, "m", "dam-break column width a (Martin & Moyce)")
+    column_height: Pos | None = _f(None, "m", "dam-break column height (2a for n^2 = 2)")
 
 
 class Case(_Model):

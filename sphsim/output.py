@@ -55,7 +55,7 @@ def checkpoint_path(result: str | Path) -> Path:
 
 class ResultWriter:
     def __init__(self, path, case, parts, series_fields: dict, *, overwrite=False,
-                 resume_time: float | None = None):
+                 resume_at: tuple[int, int] | None = None):
         self.path = Path(path)
         self.case = case
         self.series_fields = {**SERIES_BASE, **series_fields}
@@ -63,7 +63,7 @@ class ResultWriter:
         self.flush_seconds = case.output.flush_seconds
         self.rows: list[dict] = []
         self.last_flush = time.monotonic()
-        if resume_time is None:
+        if resume_at is None:
             if self.path.exists() and not overwrite:
                 raise CaseError(f"result file {self.path} exists; pass --overwrite to replace it "
                                 "or --resume to continue it", path="output.path")
@@ -73,11 +73,12 @@ class ResultWriter:
         else:
             if not self.path.exists():
                 raise CaseError(f"cannot resume: result file {self.path} is missing")
+            self.frame, self.row = resume_at
             with self._open("r") as ds:
-                times = np.asarray(ds["time"][:], dtype=float)
-                self.frame = int(np.count_nonzero(times <= resume_time + 1e-12))
-                st = np.asarray(ds["series"]["time"][:], dtype=float)
-                self.row = int(np.count_nonzero(st <= resume_time + 1e-12))
+                if ds.dimensions["time"].size < self.frame or \
+                        ds["series"].dimensions["row"].size < self.row:
+                    raise CaseError(f"cannot resume: {self.path} holds fewer frames than its "
+                                    "checkpoint records (was it replaced?)")
             self.set_status("running")
 
     def _open(self, mode):

@@ -100,38 +100,60 @@ class Simulation:
             parts = Particles.from_state(arrays, tags)
             self.state = State(parts, float(meta["t"]), int(meta["step"]), float(meta["dt"]))
             self.next = {k: float(meta[f"next_{k}"]) for k in ("snapshot", "series", "checkpoint")}
+            self.sched = {k: int(meta[f"sched_{k}"]) for k in ("frames", "rows")}
             self.writer = ResultWriter(case.output.path, case, parts, self.observers.fields,
-                                       resume_time=self.state.t)
+                                       resume_at=(self.sched["frames"], self.sched["rows"]))
         else:
             self.state = State(self.scene.particles)
             self.writer = ResultWriter(case.output.path, case, self.scene.particles,
                                        self.observers.fields, overwrite=overwrite)
             self.next = {"snapshot": 0.0, "series": 0.0, "checkpoint": case.checkpoint_interval}
+            self.sched = {"frames": 0, "rows": 0}
+        self.last = {"snapshot": None, "series": None}
         self.health = None
 
     # ---------------------------------------------------------------- outputs
     def _outputs(self, dt: float, force=False) -> None:
+        """Write what the schedules say is due; `force` (end of a run) also writes the current
+        state once, off schedule. Only scheduled writes count in `self.sched`, which the
+        checkpoint keeps, so a resumed run overwrites an off-schedule final frame and its
+        file ends identical to one of a run that never stopped."""
         st, o = self.state, self.case.output
         t = st.t
         eps = 1e-12
-        if force or t >= self.next["series"] - eps:
-            row = self.observers.measure(st, dt, self.solver)
-            row["wall_time"] = time.perf_counter() - self.t_start
-            self.writer.add_row(row)
+        w = self.writer
+        if t >= self.next["series"] - eps:
+            self._row(dt)
             I = o.series_interval
             self.next["series"] = (math.floor(t / I + eps) + 1) * I if I > 0 else t
-        if force or t >= self.next["snapshot"] - eps:
-            self.writer.write_snapshot(t, st.particles)
+            self.sched["rows"] = w.row + len(w.rows)
+        elif force and self.last["series"] != t:
+            self._row(dt)
+        if t >= self.next["snapshot"] - eps:
+            w.write_snapshot(t, st.particles)
+            self.last["snapshot"] = t
             I = o.snapshot_interval
             self.next["snapshot"] = (math.floor(t / I + eps) + 1) * I
+            self.sched["frames"] = w.frame
+        elif force and self.last["snapshot"] != t:
+            w.write_snapshot(t, st.particles)
+            self.last["snapshot"] = t
         if force or t >= self.next["checkpoint"] - eps:
-            I = self.case.checkpoint_interval
-            self.next["checkpoint"] = (math.floor(t / I + eps) + 1) * I
+            if t >= self.next["checkpoint"] - eps:
+                I = self.case.checkpoint_interval
+                self.next["checkpoint"] = (math.floor(t / I + eps) + 1) * I
             self.checkpoint()
+
+    def _row(self, dt):
+        row = self.observers.measure(self.state, dt, self.solver)
+        row["wall_time"] = time.perf_counter() - self.t_start
+        self.writer.add_row(row)
+        self.last["series"] = self.state.t
 
     def checkpoint(self) -> None:
         extra = {"resume_key": _resume_key(self.case), "case_yaml": case_to_yaml(self.case),
-                 **{f"next_{k}": v for k, v in self.next.items()}}
+                 **{f"next_{k}": v for k, v in self.next.items()},
+                 **{f"sched_{k}": v for k, v in self.sched.items()}}
         write_checkpoint(self.ckpt_path, self.state, extra)
 
     # ---------------------------------------------------------------- loop

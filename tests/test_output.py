@@ -1,0 +1,137 @@
+"""Output that streams and survives: self-describing NetCDF, exact resume, SIGKILL mid-run."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from sphsim import __version__
+from sphsim.config import load_case
+from sphsim.errors import CaseError
+from sphsim.output import checkpoint_path, read_checkpoint
+from sphsim.simulation import Simulation
+from tests.conftest import CASES, ROOT
+
+COARSE = ["solver.dx=0.04", "output.snapshot_interval=0.05", "output.series_interval=0.01"]
+
+
+def _final_state(path):
+    arrays, tags, meta = read_checkpoint(checkpoint_path(path))
+    return arrays, meta
+
+
+def test_result_file_explains_itself(tmp_path):
+    out = tmp_path / "r.nc"
+    case = load_case(CASES / "dam_break.yaml", [f"output.path={out}", *COARSE,
+                                                "solver.end_time=0.1"])
+    Simulation(case).run()
+    ds = xr.open_dataset(out)
+    assert ds.attrs["sphsim_version"] == __version__
+    assert "dam_break" in ds.attrs["case_yaml"] and ds.attrs["status"] == "finished"
+    assert ds["x"].dtype == np.float32 and ds["x"].attrs["units"] == "m"
+    assert ds.sizes["time"] == 3  # t = 0, 0.05, 0.1 (+ the final frame coincides)
+    ser = xr.open_dataset(out, group="series")
+    for name in ("time", "dt", "kinetic_energy", "potential_energy", "total_mass",
+                 "max_velocity", "particles_lost"):
+        assert ser[name].dtype == np.float64, name
+    assert np.all(np.diff(ser["time"].values) > 0)
+
+
+def test_existing_result_not_overwritten(tmp_path):
+    out = tmp_path / "r.nc"
+    out.write_bytes(b"precious")
+    case = load_case(CASES / "dam_break.yaml", [f"output.path={out}", *COARSE])
+    with pytest.raises(CaseError, match="--overwrite"):
+        Simulation(case)
+    assert out.read_bytes() == b"precious"
+
+
+def test_resume_gives_identical_state(tmp_path):
+    """2N steps straight against N, resume, N: every array identical."""
+    a = tmp_path / "a.nc"
+    b = tmp_path / "b.nc"
+    straight = load_case(CASES / "dam_break.yaml", [f"output.path={a}", *COARSE,
+                                                    "solver.end_time=0.3"])
+    ra = Simulation(straight).run()
+    first = load_case(CASES / "dam_break.yaml", [f"output.path={b}", *COARSE,
+                                                 "solver.end_time=0.15"])
+    rb1 = Simulation(first).run()
+    assert 0 < rb1.steps < ra.steps
+    second = load_case(CASES / "dam_break.yaml", [f"output.path={b}", *COARSE,
+                                                  "solver.end_time=0.3"])
+    Simulation(second, resume=True).run()
+    sa, ma = _final_state(a)
+    sb, mb = _final_state(b)
+    assert ma["step"] == mb["step"] and ma["t"] == mb["t"]
+    for k in sa:
+        np.testing.assert_array_equal(sa[k], sb[k], err_msg=k)
+    da, db = xr.open_dataset(a), xr.open_dataset(b)
+    assert da.sizes["time"] == db.sizes["time"]
+    np.testing.assert_array_equal(da["x"].values, db["x"].values)
+    np.testing.assert_array_equal(da["time"].values, db["time"].values)
+    sera, serb = xr.open_dataset(a, group="series"), xr.open_dataset(b, group="series")
+    np.testing.assert_array_equal(sera["kinetic_energy"].values, serb["kinetic_energy"].values)
+
+
+def test_resume_refuses_other_case(tmp_path):
+    out = tmp_path / "r.nc"
+    c = load_case(CASES / "dam_break.yaml", [f"output.path={out}", *COARSE, "solver.end_time=0.05"])
+    Simulation(c).run()
+    other = load_case(CASES / "dam_break.yaml", [f"output.path={out}", *COARSE,
+                                                 "physics.rho0=1025"])
+    with pytest.raises(CaseError, match="different case"):
+        Simulation(other, resume=True)
+
+
+def test_sigkill_leaves_readable_file_and_resumes(tmp_path):
+    out = tmp_path / "k.nc"
+    args = [sys.executable, "-m", "sphsim.cli", "run", str(CASES / "dam_break.yaml"),
+            "--set", f"output.path={out}", "--set", "solver.dx=0.02",
+            "--set", "solver.end_time=0.5", "--set", "output.snapshot_interval=0.02",
+            "--set", "output.series_interval=0.005", "--set", "output.checkpoint_interval=0.04",
+            "--quiet"]
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.Popen(args, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    ck = checkpoint_path(out)
+    deadline = time.time() + 240
+    while time.time() < deadline and proc.poll() is None:
+        if ck.exists():
+            _, meta = _final_state(out)
+            if meta["t"] >= 0.12:
+                break
+        time.sleep(0.05)
+    assert proc.poll() is None, "run ended before it could be killed"
+    time.sleep(0.37)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    ds = xr.open_dataset(out)
+    n = ds.sizes["time"]
+    assert n >= 4
+    assert np.all(np.isfinite(ds["x"].values))
+    assert np.all(np.diff(ds["time"].values) > 0)
+    assert ds.attrs["status"] == "running"
+    ds.close()
+    _, meta = _final_state(out)
+    assert meta["t"] < 0.5
+    done = subprocess.run(args + ["--resume"], env=env, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    ds = xr.open_dataset(out)
+    assert ds.attrs["status"] == "finished"
+    assert ds["time"].values[-1] >= 0.5
+    assert np.all(np.diff(ds["time"].values) > 0)
+    # the same final state as a run that never stopped
+    ref = tmp_path / "ref.nc"
+    straight = subprocess.run([a if a != str(out) else str(ref) for a in
+                               [x.replace(f"output.path={out}", f"output.path={ref}")
+                                for x in args]], env=env, capture_output=True, text=True)
+    assert straight.returncode == 0, straight.stderr
+    s1, m1 = _final_state(out)
+    s2, m2 = _final_state(ref)
+    assert m1["step"] == m2["step"]
+    for k in s1:
+        np.testing.assert_array_equal(s1[k], s2[k], err_msg=k)

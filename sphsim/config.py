@@ -15,7 +15,7 @@ from typing import Annotated, Any, Literal
 
 import yaml
 from pydantic import (BaseModel, BeforeValidator, ConfigDict, Field, ValidationError,
-                      field_validator, model_validator)
+                      field_validator)
 
 from .errors import CaseError
 
@@ -228,39 +228,107 @@ class Case(_Model):
 
 # ---------------------------------------------------------------- YAML with line numbers
 
-def _line_map(text: str) -> dict[tuple, int]:
-    """Map each key path (tuple of keys / indices) of a YAML document to its 1-based line."""
+_STR_TAG = "tag:yaml.org,2002:str"
+
+
+def _key_value(node) -> Any:
+    """The Python value of a mapping key node, as yaml.safe_load makes it (1 -> int, 'a' -> str)."""
+    if isinstance(node, yaml.ScalarNode):
+        if node.tag == _STR_TAG:
+            return node.value
+        try:
+            value = yaml.constructor.SafeConstructor().construct_object(node)
+            hash(value)
+            return value
+        except Exception:
+            return node.value
+    return None  # a sequence or mapping as key: safe_load already refused it
+
+
+def _scan(text: str) -> tuple[dict[tuple, int], tuple | None]:
+    """Key path -> 1-based line, and the first duplicated key as (path, line, first line).
+
+    A node reached again through an alias is not walked again: recursive aliases would never
+    end and nested ones ("billion laughs") would take exponential time. Paths inside an
+    aliased copy fall back to the line of the key holding the alias.
+    """
     lines: dict[tuple, int] = {}
+    dup = None
     try:
         root = yaml.compose(text, Loader=yaml.SafeLoader)
-    except yaml.YAMLError:
-        return lines
+    except Exception:  # malformed YAML is reported by the loader, with its own line
+        return lines, None
+    if root is None:
+        return lines, None
+    seen: set[int] = set()
 
     def walk(node, path):
-        lines[path] = node.start_mark.line + 1
+        nonlocal dup
+        if id(node) in seen:
+            return
+        seen.add(id(node))
+        lines.setdefault(path, node.start_mark.line + 1)
         if isinstance(node, yaml.MappingNode):
+            first: dict = {}
             for k, v in node.value:
-                key = k.value
-                lines[path + (key,)] = k.start_mark.line + 1
+                key = _key_value(k)
+                line = k.start_mark.line + 1
+                if key is None:
+                    continue
+                if k.tag != "tag:yaml.org,2002:merge":
+                    if key in first and dup is None:
+                        dup = (path + (key,), line, first[key])
+                    first.setdefault(key, line)
                 walk(v, path + (key,))
-                lines[path + (key,)] = k.start_mark.line + 1
+                lines[path + (key,)] = line
         elif isinstance(node, yaml.SequenceNode):
             for i, v in enumerate(node.value):
                 walk(v, path + (i,))
 
-    if root is not None:
+    try:
         walk(root, ())
-    return lines
+    except RecursionError:
+        pass
+    return lines, dup
+
+
+def _line_map(text: str) -> dict[tuple, int]:
+    """Map each key path (tuple of keys / indices) of a YAML document to its 1-based line."""
+    return _scan(text)[0]
+
+
+def _line_of(lines: dict, loc: tuple) -> int | None:
+    """Line of the key path, or of its nearest ancestor in the file."""
+    for n in range(len(loc), -1, -1):
+        try:
+            if loc[:n] in lines:
+                return lines[loc[:n]]
+        except TypeError:  # an unhashable part
+            continue
+    return None
 
 
 def _path_str(loc) -> str:
     out = ""
     for p in loc:
-        if isinstance(p, int):
+        if isinstance(p, int) and not isinstance(p, bool):
             out += f"[{p}]"
         else:
-            out += ("." if out else "") + str(p)
+            p = str(p)
+            if len(p) > 40:
+                p = p[:37] + "..."
+            out += ("." if out else "") + p
     return out
+
+
+def _from_override(loc: tuple, overridden: set, lines: dict) -> bool:
+    """Whether the value at `loc` was set (or created) by --set rather than read from the file."""
+    for o in overridden:
+        if loc[: len(o)] == o:
+            return True
+        if loc and o[: len(loc)] == loc and loc not in lines:
+            return True
+    return False
 
 
 def _parse_override(item: str) -> tuple[list, Any]:
@@ -272,7 +340,7 @@ def _parse_override(item: str) -> tuple[list, Any]:
         raise CaseError(f"override '{item}' has an empty key", source="--set")
     try:
         value = yaml.safe_load(raw)
-    except yaml.YAMLError:
+    except Exception:  # not YAML (or an impossible date): take the text as it is
         value = raw
     path: list = []
     for part in key.split("."):
@@ -280,13 +348,20 @@ def _parse_override(item: str) -> tuple[list, Any]:
             head, rest = part.split("[", 1)
             if head:
                 path.append(head)
+            if "]" not in rest:
+                raise CaseError(f"missing ']' in override '{item}'", source="--set")
             idx, part = rest.split("]", 1)
             try:
                 path.append(int(idx))
             except ValueError:
                 raise CaseError(f"bad index '[{idx}]' in override '{item}'", source="--set")
+            if path[-1] < 0:
+                raise CaseError(f"bad index '[{idx}]' in override '{item}' (indices count from 0)",
+                                source="--set")
         if part:
             path.append(part)
+    if not path:
+        raise CaseError(f"override '{item}' has an empty key", source="--set")
     return path, value
 
 
@@ -316,20 +391,107 @@ def apply_overrides(data: dict, overrides: list[str]) -> set[tuple]:
     return done
 
 
+def _model_at(loc: tuple) -> type[BaseModel] | None:
+    """The schema model that validates the mapping at key path `loc` (None: not a model)."""
+    t: Any = Case
+    for p in loc:
+        if isinstance(t, type) and issubclass(t, BaseModel) and isinstance(p, str):
+            field = t.model_fields.get(p)
+            if field is None:
+                return None
+            t = field.annotation
+        elif isinstance(p, int) and typing.get_origin(t) is list:
+            t = typing.get_args(t)[0]
+        else:
+            return None
+    return t if isinstance(t, type) and issubclass(t, BaseModel) else None
+
+
+def _shown(inp: Any) -> str:
+    if isinstance(inp, dict):
+        return "a mapping"
+    if isinstance(inp, (list, tuple)):
+        return f"a list of {len(inp)} item(s)"
+    try:
+        shown = repr(inp)
+    except Exception:
+        shown = f"a {type(inp).__name__}"
+    return shown if len(shown) <= 60 else shown[:57] + "..."
+
+
 def _describe_error(err: dict) -> str:
+    """One pydantic error as a sentence saying what was expected and what was found."""
     typ = err.get("type", "")
     msg = err.get("msg", "invalid value")
-    if typ == "extra_forbidden":
-        return "unknown key (not part of the case schema; see `sphsim schema`)"
-    if typ == "missing":
-        return "required key is missing"
+    loc = tuple(err.get("loc", ()))
     inp = err.get("input")
-    shown = repr(inp)
-    if len(shown) > 60:
-        shown = shown[:57] + "..."
-    if isinstance(inp, (dict, list)) and typ not in ("value_error",):
-        return f"{msg}"
-    return f"{msg} (got {shown})"
+    if typ == "extra_forbidden":
+        model = _model_at(loc[:-1])
+        text = "unknown key"
+        if model is not None:
+            names = list(model.model_fields)
+            close = difflib.get_close_matches(str(loc[-1]) if loc else "", names, n=1)
+            if close:
+                text += f" (did you mean '{close[0]}'?)"
+            text += "; expected one of: " + ", ".join(names)
+        else:
+            text += " (not part of the case schema; see `sphsim schema`)"
+        return text
+    if typ == "missing":
+        model = _model_at(loc[:-1])
+        field = model.model_fields.get(loc[-1]) if model is not None and loc else None
+        desc = f" ({field.description})" if field is not None and field.description else ""
+        return "required key is missing" + desc
+    if typ in ("model_type", "model_attributes_type", "dict_type"):
+        return f"expected a mapping of keys (got {_shown(inp)})"
+    if typ.startswith("value_error") or msg.startswith("Value error, "):
+        msg = msg.removeprefix("Value error, ")
+        if isinstance(inp, (dict, list, tuple)):
+            return msg
+    text = f"{msg} (got {_shown(inp)})"
+    if typ == "string_type" and not isinstance(inp, (dict, list, tuple)):
+        text += "; put the value in quotes to make it text"
+    return text
+
+
+def _check_structure(data: Any, *, source: str, lines: dict) -> None:
+    """Reject what pydantic handles badly: non-text keys, recursive aliases, huge expansions."""
+    sizes: dict[int, int] = {}
+    active: set[int] = set()
+    stack = [(data, (), False)]
+    total = 0
+    # iterative post-order walk: nesting depth is not limited by Python's recursion limit
+    while stack:
+        value, path, done = stack.pop()
+        if not isinstance(value, (dict, list)):
+            total += 1
+            continue
+        i = id(value)
+        if done:
+            active.discard(i)
+            sizes[i] = 1
+            continue
+        if i in sizes:  # an alias of a container already checked: count its expanded size
+            total += sizes[i]
+        elif i in active:
+            raise CaseError("a YAML alias refers to the value that contains it (endless recursion)",
+                            path=_path_str(path) or None, line=_line_of(lines, path), source=source)
+        else:
+            active.add(i)
+            total += 1
+            stack.append((value, path, True))
+            items = list(value.items()) if isinstance(value, dict) else list(enumerate(value))
+            for k, v in reversed(items):
+                if isinstance(value, dict) and not isinstance(k, str):
+                    raise CaseError(f"a key must be text, got {type(k).__name__} {_shown(k)}; "
+                                    "put it in quotes if it is meant as a key",
+                                    path=_path_str(path + (str(k),)),
+                                    line=_line_of(lines, path + (k,)), source=source)
+                stack.append((v, path + (k,), False))
+        if total > MAX_VALUES:
+            raise CaseError(f"the case holds more than {MAX_VALUES} values (YAML aliases "
+                            "expanded); a case needs a few dozen", path=_path_str(path) or None,
+                            line=_line_of(lines, path), source=source)
 
 
 def case_from_dict(data: Any, *, source: str = "<case>", lines: dict | None = None,
@@ -340,83 +502,178 @@ def case_from_dict(data: Any, *, source: str = "<case>", lines: dict | None = No
     if not isinstance(data, dict):
         raise CaseError(f"a case file must be a YAML mapping of keys, got {type(data).__name__}",
                         source=source, line=1)
+    _check_structure(data, source=source, lines=lines)
     try:
         case = Case.model_validate(data)
     except ValidationError as e:
         errs = e.errors()
         first = errs[0]
         loc = tuple(first["loc"])
-        line = None
-        for n in range(len(loc), -1, -1):
-            if loc[:n] in lines:
-                line = lines[loc[:n]]
-                break
-        src = "--set" if any(loc[: len(o)] == o for o in overridden) else source
+        src = "--set" if _from_override(loc, overridden, lines) else source
         more = f" (and {len(errs) - 1} more problem(s))" if len(errs) > 1 else ""
         raise CaseError(_describe_error(first) + more, path=_path_str(loc) or None,
-                        line=line if src == source else None, source=src) from None
-    check_geometry(case, source=source, lines=lines)
+                        line=_line_of(lines, loc) if src == source else None, source=src) from None
+    except RecursionError:
+        raise CaseError("the case is nested too deeply", source=source) from None
+    check_geometry(case, source=source, lines=lines, overridden=overridden)
     return case
 
 
-def check_geometry(case: Case, *, source: str = "<case>", lines: dict | None = None) -> None:
-    """Cross-field checks: fluid and boundaries inside the tank, enough particles per block."""
+def _wall_particles(L: float, H: float, dx: float, walls) -> float:
+    t = 3 * dx
+    n = 0.0
+    side = (H + (t if "bottom" in walls else 0.0)) * t / dx**2
+    n += side * (("left" in walls) + ("right" in walls))
+    if "bottom" in walls:
+        n += L * t / dx**2
+    return n
+
+
+def check_geometry(case: Case, *, source: str = "<case>", lines: dict | None = None,
+                   overridden: set | None = None) -> None:
+    """Cross-field checks: fluid and boundaries inside the tank, enough particles per block,
+    a particle count, derived quantities and step counts that fit in memory and in floats."""
     lines = lines or {}
+    overridden = overridden or set()
     L, H, dx = case.domain.length, case.domain.height, case.solver.dx
 
     def fail(loc, msg):
-        raise CaseError(msg, path=_path_str(loc), line=lines.get(loc), source=source)
+        if _from_override(loc, overridden, lines):
+            raise CaseError(msg, path=_path_str(loc), source="--set")
+        raise CaseError(msg, path=_path_str(loc), line=_line_of(lines, loc), source=source)
 
     for i, b in enumerate(case.fluid):
         if b.x[0] < -1e-12 or b.x[1] > L + 1e-12 or b.y[0] < -1e-12 or b.y[1] > H + 1e-12:
-            fail(("fluid", i), f"fluid block '{b.name}' x={list(b.x)} y={list(b.y)} lies outside "
+            fail(("fluid", i), f"fluid block {b.name!r} x={list(b.x)} y={list(b.y)} lies outside "
                  f"the tank [0, {L}] x [0, {H}]")
         if min(b.x[1] - b.x[0], b.y[1] - b.y[0]) < dx:
-            fail(("fluid", i), f"fluid block '{b.name}' is thinner than one particle spacing dx={dx}")
+            fail(("fluid", i), f"fluid block {b.name!r} is thinner than one particle spacing dx={dx}")
     for i, b in enumerate(case.boundaries):
         if b.x[0] < -3 * dx or b.x[1] > L + 3 * dx or b.y[0] < -3 * dx or b.y[1] > H:
-            fail(("boundaries", i), f"boundary '{b.name}' x={list(b.x)} y={list(b.y)} lies outside "
+            fail(("boundaries", i), f"boundary {b.name!r} x={list(b.x)} y={list(b.y)} lies outside "
                  f"the tank [0, {L}] x [0, {H}]")
     if dx > min(L, H) / 4:
         fail(("solver", "dx"), f"dx={dx} is too coarse for a {L} x {H} tank (need dx <= {min(L, H) / 4})")
     n_est = sum((b.x[1] - b.x[0]) * (b.y[1] - b.y[0]) for b in case.fluid) / dx**2
-    if n_est > 5e7:
-        fail(("solver", "dx"), f"dx={dx} gives about {n_est:.3g} fluid particles (limit 5e7)")
-    if case.solver.dt is not None and case.solver.dt > case.solver.end_time:
-        fail(("solver", "dt"), f"dt={case.solver.dt} is longer than end_time={case.solver.end_time}")
+    if n_est > MAX_PARTICLES:
+        fail(("solver", "dx"), f"dx={dx} gives about {n_est:.3g} fluid particles (limit {MAX_PARTICLES:.0e})")
+    # walls and solid boxes are filled on the lattice too (a box in full before its outline is cut)
+    n_all = n_est + _wall_particles(L, H, dx, case.domain.walls) + sum(
+        (b.x[1] - b.x[0]) * (b.y[1] - b.y[0]) / dx**2 for b in case.boundaries)
+    if n_all > MAX_PARTICLES:
+        fail(("solver", "dx"), f"dx={dx} gives about {n_all:.3g} particles with the walls and "
+             f"boundaries of a {L} x {H} tank (limit {MAX_PARTICLES:.0e})")
+    so, ph = case.solver, case.physics
+    if so.dt is not None and so.dt > so.end_time:
+        fail(("solver", "dt"), f"dt={so.dt} is longer than end_time={so.end_time}")
+    if ph.viscosity.model == "laminar" and not ph.viscosity.nu > 0:
+        fail(("physics", "viscosity", "nu"), "nu must be > 0 for model=laminar")
+    # derived scales must be finite floats (c0**2 in the solvers overflows above ~1e154)
+    c0 = case.c0
+    c2 = c0 * c0
+    B = ph.rho0 * c2 / ph.gamma
+    p_max = ph.rho0 * case.g * case.fluid_depth
+    if not (0 < c0 and math.isfinite(c2) and 0 < B < math.inf and math.isfinite(p_max)):
+        fail(("physics",), f"gravity, rho0, sound_speed_factor and gamma give a sound speed "
+             f"c0 = {c0:.3g} m/s, pressure scale rho0 c0^2 / gamma = {B:.3g} Pa and hydrostatic "
+             f"pressure {p_max:.3g} Pa that are out of floating-point range")
+    h = case.h
+    dt = so.dt if so.dt is not None else so.cfl * h / c0
+    if ph.viscosity.model == "laminar":
+        dt = min(dt, so.cfl_viscous * h * h / ph.viscosity.nu)
+    steps = so.end_time / dt if dt > 0 else math.inf
+    if not steps <= MAX_STEPS:
+        fail(("solver", "end_time"), f"end_time={so.end_time} s needs about {steps:.3g} time steps "
+             f"of dt = {dt:.3g} s (limit {MAX_STEPS:.0e})")
+    snaps = so.end_time / case.output.snapshot_interval
+    if not snaps <= MAX_SNAPSHOTS:
+        fail(("output", "snapshot_interval"), f"snapshot_interval={case.output.snapshot_interval} s "
+             f"gives {snaps:.3g} snapshots up to end_time={so.end_time} s (limit {MAX_SNAPSHOTS:.0e})")
+
+
+def _decode(raw: bytes, source: str) -> str:
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise CaseError(f"not a UTF-8 text file ({e.reason} at byte {e.start})", source=source,
+                        line=raw.count(b"\n", 0, e.start) + 1) from None
+    return text.removeprefix("\ufeff")  # a byte-order mark some editors write
 
 
 def load_case(path: str | Path, overrides: list[str] | None = None) -> Case:
     """Read a YAML case file, apply --set overrides and validate. Raises CaseError."""
     path = Path(path)
     src = str(path)
-    if not path.exists():
+    try:
+        exists, is_dir = path.exists(), path.is_dir()
+    except (OSError, ValueError) as e:
+        raise CaseError(f"cannot read case file {path}: {e}") from None
+    if not exists:
         raise CaseError(f"case file not found: {path}")
-    if path.is_dir():
+    if is_dir:
         raise CaseError(f"{path} is a directory, not a case file")
     try:
         raw = path.read_bytes()
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as e:
-        raise CaseError(f"not a UTF-8 text file ({e.reason} at byte {e.start})", source=src) from None
     except OSError as e:
         raise CaseError(f"cannot read case file: {e.strerror}", source=src) from None
-    return case_from_text(text, source=src, overrides=overrides)
+    return case_from_text(_decode(raw, src), source=src, overrides=overrides)
 
 
-def case_from_text(text: str, *, source: str = "<case>", overrides: list[str] | None = None) -> Case:
+def _bad_scalar_line(text: str) -> int | None:
+    """Line of the first scalar that yaml cannot turn into a value (e.g. the date 2024-13-45)."""
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except Exception:
+        return None
+    todo, seen = [root], set()
+    while todo:
+        node = todo.pop()
+        if node is None or id(node) in seen:
+            continue
+        seen.add(id(node))
+        if isinstance(node, yaml.ScalarNode):
+            try:
+                yaml.constructor.SafeConstructor().construct_object(node)
+            except Exception:
+                return node.start_mark.line + 1
+        elif isinstance(node, yaml.MappingNode):
+            for k, v in reversed(node.value):
+                todo += [v, k]
+        elif isinstance(node, yaml.SequenceNode):
+            todo += reversed(node.value)
+    return None
+
+
+def case_from_text(text: str | bytes, *, source: str = "<case>",
+                   overrides: list[str] | None = None) -> Case:
+    """Parse YAML text (or UTF-8 bytes), apply --set overrides and validate. Raises CaseError."""
+    if isinstance(text, (bytes, bytearray)):
+        text = _decode(bytes(text), source)
     try:
         data = yaml.safe_load(text)
+    except yaml.reader.ReaderError as e:  # a control character, no line mark of its own
+        raise CaseError(f"malformed YAML: {str(e).splitlines()[0]}", source=source,
+                        line=text.count("\n", 0, e.position) + 1) from None
     except yaml.YAMLError as e:
-        mark = getattr(e, "problem_mark", None)
-        problem = getattr(e, "problem", None) or str(e).splitlines()[0]
+        mark = getattr(e, "problem_mark", None) or getattr(e, "context_mark", None)
+        problem = getattr(e, "problem", None) or (str(e).splitlines() or ["unreadable"])[0]
+        context, cmark = getattr(e, "context", None), getattr(e, "context_mark", None)
+        if context and cmark is not None and mark is not None and cmark.line != mark.line:
+            problem += f" ({context} at line {cmark.line + 1})"
         raise CaseError(f"malformed YAML: {problem}", source=source,
                         line=mark.line + 1 if mark else None) from None
-    except (ValueError, RecursionError) as e:  # pragma: no cover - exotic scalars
-        raise CaseError(f"malformed YAML: {e}", source=source) from None
+    except RecursionError:
+        raise CaseError("malformed YAML: nested too deeply", source=source) from None
+    except Exception as e:  # a scalar yaml resolves but cannot build, e.g. the date 2024-13-45
+        raise CaseError(f"malformed YAML: {type(e).__name__}: {e}", source=source,
+                        line=_bad_scalar_line(text)) from None
     if data is None:
         raise CaseError("the case file is empty", source=source, line=1)
-    lines = _line_map(text)
+    lines, dup = _scan(text)
+    if dup is not None:
+        path, line, first = dup
+        raise CaseError(f"duplicate key (first given at line {first})", path=_path_str(path),
+                        line=line, source=source)
     overridden = apply_overrides(data, overrides) if overrides else set()
     return case_from_dict(data, source=source, lines=lines, overridden=overridden)
 

@@ -1,6 +1,13 @@
 """Error types the CLI turns into messages and exit codes (0 done, 1 run failed, 2 bad input)."""
 
 
+def _one_line(text: str) -> str:
+    """Escape line breaks and other control characters (from keys or values of a case file)
+    so that an error is always one line: `error: <source>:<line>, key '<path>': <message>`."""
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii")
+                   for c in text)
+
+
 class CaseError(Exception):
     """Bad input: a case file, an override or a result file that cannot be used. Exit code 2."""
 
@@ -21,7 +28,7 @@ class CaseError(Exception):
         if self.path:
             where.append(f"key '{self.path}'")
         prefix = ", ".join(where)
-        return f"{prefix}: {self.message}" if prefix else self.message
+        return _one_line(f"{prefix}: {self.message}" if prefix else str(self.message))
 
 
 class RunFailed(Exception):

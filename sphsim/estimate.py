@@ -11,8 +11,8 @@ from .particles import KIND_NAMES
 from .scene import build_scene
 
 # Measured with `sphsim bench` on the project's 2-core machine (WCSPH, quartic kernel,
-# dam break dx = 0.01): particle-steps per second on 2 threads; see docs/validation/bench.md.
-PARTICLE_STEPS_PER_SECOND = 2.0e6
+# dam break dx = 0.01): 4.2e6 particle-steps/s on 2 threads; see docs/validation/bench.txt.
+PARTICLE_STEPS_PER_SECOND = 4.0e6
 BYTES_PER_PARTICLE = 17 * 8 + 3 * 8 + 64  # arrays + neighbour bins + sort scratch
 BASE_MEMORY = 250e6  # Python, numba, netCDF libraries
 

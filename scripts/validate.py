@@ -1,0 +1,84 @@
+"""`make validate`: the fine versions of the bundled cases, tables and plots in docs/validation/.
+
+Runs cases/hydrostatic.yaml (dx = 0.0125, 2 s) and cases/dam_break.yaml (dx = 0.01, 1 s, the
+DualSPHysics CaseDambreakVal2D resolution), postprocesses them and writes
+docs/validation/core.md with the figures and the command that made them. About 5 minutes on
+two cores.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+OUT = ROOT / "out" / "validate"
+DOCS = ROOT / "docs" / "validation"
+SPHSIM = [sys.executable, "-m", "sphsim.cli"]
+
+
+def run(case, name, *overrides):
+    path = OUT / f"{name}.nc"
+    args = SPHSIM + ["run", str(ROOT / "cases" / f"{case}.yaml"), "--set", f"output.path={path}",
+                     "--overwrite", "--quiet", *sum((["--set", o] for o in overrides), [])]
+    t0 = time.time()
+    p = subprocess.run(args, capture_output=True, text=True)
+    wall = time.time() - t0
+    print(p.stdout.strip())
+    if p.returncode != 0:
+        print(p.stderr, file=sys.stderr)
+        raise SystemExit(f"{name} failed")
+    post = OUT / f"{name}_post"
+    subprocess.run(SPHSIM + ["postprocess", str(path), "--out", str(post)], check=True,
+                   capture_output=True)
+    summary = json.loads((post / "summary.json").read_text())
+    return path, post, summary, wall, p.stdout.strip().splitlines()[0]
+
+
+def main():
+    OUT.mkdir(parents=True, exist_ok=True)
+    DOCS.mkdir(parents=True, exist_ok=True)
+    lines = ["# Core engine validation (WCSPH)", "",
+             "Made by `make validate` (scripts/validate.py) on the project's two-core machine.", ""]
+    _, post, s, wall, info = run("hydrostatic", "hydrostatic")
+    h = s["hydrostatic"]
+    lines += ["## Still water, cases/hydrostatic.yaml (dx = 0.0125 m, H/dx = 40, t = 2 s)", "",
+              f"Run: `sphsim run cases/hydrostatic.yaml` - {info}", "",
+              "| quantity (mean over the second half) | sphsim / theory |", "|---|---|",
+              f"| bottom pressure from the wall load, |F_y| / L / (rho g H) | "
+              f"{h['wall_bottom_pressure_ratio']:.4f} (std {h['wall_bottom_pressure_ratio_std']:.4f}) |",
+              f"| left wall force / (rho g H^2 / 2) | {h['wall_left_force_ratio']:.4f} |",
+              f"| right wall force / (rho g H^2 / 2) | {h['wall_right_force_ratio']:.4f} |",
+              f"| particle pressure of the bottom row / rho g (H - y) | "
+              f"{h['particle_bottom_pressure_ratio']:.4f} (std {h['particle_bottom_pressure_ratio_std']:.4f}) |",
+              f"| max spurious speed / sqrt(g H) | {h['max_velocity_over_sqrt_gH']:.4f} |", "",
+              "The particle pressure is a few per cent high: on the initial lattice the quartic "
+              "kernel at h = 1.3 dx has the moment sum_j V_j x_ji dW/dx = 0.9775, so the SPH "
+              "pressure gradient is 2.3% weak and the fluid holds itself up with a higher "
+              "pressure; the free-surface kernel truncation adds to it. The wall loads, which "
+              "are what a structure feels, match theory.", ""]
+    _, post, s, wall, info = run("dam_break", "dam_break")
+    cmp = json.loads((post / "front.json").read_text())
+    shutil.copy(post / "front_vs_martin_moyce.png", DOCS / "dam_break_front.png")
+    shutil.copy(post / "front.csv", DOCS / "dam_break_front.csv")
+    lines += ["## Dam break, cases/dam_break.yaml (dx = 0.01 m, 23,000 particles, t = 1 s)", "",
+              f"Run: `sphsim run cases/dam_break.yaml && sphsim postprocess dam_break.nc` - {info}",
+              "", "| T | Z Martin & Moyce | Z sphsim | error | Z sphsim (T + 0.175) | error |",
+              "|---|---|---|---|---|---|"]
+    for row in zip(cmp["T"], cmp["Z_reference"], cmp["Z_sim"], cmp["relative_error"],
+                   cmp["Z_sim_gate_shifted"], cmp["relative_error_gate_shifted"]):
+        lines.append("| {:.2f} | {:.2f} | {:.3f} | {:+.1%} | {:.3f} | {:+.1%} |".format(*row))
+    lines += ["", f"Max |error| {cmp['max_abs_relative_error']:.1%} as is, "
+              f"{cmp['max_abs_relative_error_gate_shifted']:.1%} with the gate-opening shift "
+              "T + 0.175 noted with the reference data.", "",
+              "![front](dam_break_front.png)", ""]
+    (DOCS / "core.md").write_text("\n".join(lines))
+    print(f"wrote {DOCS / 'core.md'}")
+
+
+if __name__ == "__main__":
+    main()

@@ -21,14 +21,24 @@ DOCS = ROOT / "docs" / "validation"
 SPHSIM = [sys.executable, "-m", "sphsim.cli"]
 
 
+POST_ONLY = "--post-only" in sys.argv  # reuse the result files of an earlier run
+
+
 def run(case, name, *overrides):
     path = OUT / f"{name}.nc"
+    if POST_ONLY:
+        post = OUT / f"{name}_post"
+        subprocess.run(SPHSIM + ["postprocess", str(path), "--out", str(post)], check=True,
+                       capture_output=True)
+        info = (OUT / f"{name}.log").read_text().strip().splitlines()[0]
+        return path, post, json.loads((post / "summary.json").read_text()), 0.0, info
     args = SPHSIM + ["run", str(ROOT / "cases" / f"{case}.yaml"), "--set", f"output.path={path}",
                      "--overwrite", "--quiet", *sum((["--set", o] for o in overrides), [])]
     t0 = time.time()
     p = subprocess.run(args, capture_output=True, text=True)
     wall = time.time() - t0
     print(p.stdout.strip())
+    (OUT / f"{name}.log").write_text(p.stdout)
     if p.returncode != 0:
         print(p.stderr, file=sys.stderr)
         raise SystemExit(f"{name} failed")
@@ -43,7 +53,9 @@ def main():
     OUT.mkdir(parents=True, exist_ok=True)
     DOCS.mkdir(parents=True, exist_ok=True)
     lines = ["# Core engine validation (WCSPH)", "",
-             "Made by `make validate` (scripts/validate.py) on the project's two-core machine.", ""]
+             "Made by `make validate` (scripts/validate.py) on the project's two-core machine. "
+             "Wall times are as measured and slow down when another job shares the cores; "
+             "`bench.txt` has the step speed measured alone.", ""]
     _, post, s, wall, info = run("hydrostatic", "hydrostatic")
     h = s["hydrostatic"]
     lines += ["## Still water, cases/hydrostatic.yaml (dx = 0.0125 m, H/dx = 40, t = 2 s)", "",
@@ -74,7 +86,8 @@ def main():
         lines.append("| {:.2f} | {:.2f} | {:.3f} | {:+.1%} | {:.3f} | {:+.1%} |".format(*row))
     lines += ["", f"Max |error| {cmp['max_abs_relative_error']:.1%} as is, "
               f"{cmp['max_abs_relative_error_gate_shifted']:.1%} with the gate-opening shift "
-              "T + 0.175 noted with the reference data.", "",
+              "T + 0.175 noted with the reference data. Reference points past Z = 4 (the far wall of the "
+              "4 m tank) are left out.", "",
               "![front](dam_break_front.png)", ""]
     (DOCS / "core.md").write_text("\n".join(lines))
     print(f"wrote {DOCS / 'core.md'}")

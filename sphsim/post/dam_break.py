@@ -32,7 +32,7 @@ def front_comparison(res, t_max_nondim: float | None = None) -> dict:
     T_sim = t * np.sqrt(2 * g / a)
     Z_sim = xf / a
     T_ref, Z_ref, source = martin_moyce_front()
-    use = T_ref <= T_sim.max() + 1e-9
+    use = (T_ref <= T_sim.max() + 1e-9) & (Z_ref < case.domain.length / a)  # front not past the wall
     if t_max_nondim is not None:
         use &= T_ref <= t_max_nondim + 1e-9
     T_ref, Z_ref = T_ref[use], Z_ref[use]

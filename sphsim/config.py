@@ -456,42 +456,40 @@ def _describe_error(err: dict) -> str:
 
 def _check_structure(data: Any, *, source: str, lines: dict) -> None:
     """Reject what pydantic handles badly: non-text keys, recursive aliases, huge expansions."""
-    sizes: dict[int, int] = {}
+    sizes: dict[int, int] = {}  # id of a container -> its size with aliases expanded
     active: set[int] = set()
-    stack = [(data, (), False)]
-    total = 0
-    # iterative post-order walk: nesting depth is not limited by Python's recursion limit
+    # iterative post-order walk: nesting depth is not limited by Python's recursion limit, and
+    # a container reached again through an alias is counted from `sizes`, not walked again
+    stack: list = [(data, (), False)]
     while stack:
         value, path, done = stack.pop()
-        if not isinstance(value, (dict, list)):
-            total += 1
-            continue
         i = id(value)
+        items = list(value.items()) if isinstance(value, dict) else list(enumerate(value))
         if done:
             active.discard(i)
-            sizes[i] = 1
+            n = 1 + sum(sizes[id(v)] if isinstance(v, (dict, list)) else 1 for _, v in items)
+            sizes[i] = n
+            if n > MAX_VALUES:
+                raise CaseError(f"the case holds more than {MAX_VALUES} values (YAML aliases "
+                                "expanded); a case needs a few dozen",
+                                path=_path_str(path) or None, line=_line_of(lines, path),
+                                source=source)
             continue
-        if i in sizes:  # an alias of a container already checked: count its expanded size
-            total += sizes[i]
-        elif i in active:
+        if i in sizes:
+            continue
+        if i in active:
             raise CaseError("a YAML alias refers to the value that contains it (endless recursion)",
                             path=_path_str(path) or None, line=_line_of(lines, path), source=source)
-        else:
-            active.add(i)
-            total += 1
-            stack.append((value, path, True))
-            items = list(value.items()) if isinstance(value, dict) else list(enumerate(value))
-            for k, v in reversed(items):
-                if isinstance(value, dict) and not isinstance(k, str):
-                    raise CaseError(f"a key must be text, got {type(k).__name__} {_shown(k)}; "
-                                    "put it in quotes if it is meant as a key",
-                                    path=_path_str(path + (str(k),)),
-                                    line=_line_of(lines, path + (k,)), source=source)
+        active.add(i)
+        stack.append((value, path, True))
+        for k, v in reversed(items):
+            if isinstance(value, dict) and not isinstance(k, str):
+                raise CaseError(f"a key must be text, got {type(k).__name__} {_shown(k)}; "
+                                "put it in quotes if it is meant as a key",
+                                path=_path_str(path + (str(k),)),
+                                line=_line_of(lines, path + (k,)), source=source)
+            if isinstance(v, (dict, list)) and id(v) not in sizes:
                 stack.append((v, path + (k,), False))
-        if total > MAX_VALUES:
-            raise CaseError(f"the case holds more than {MAX_VALUES} values (YAML aliases "
-                            "expanded); a case needs a few dozen", path=_path_str(path) or None,
-                            line=_line_of(lines, path), source=source)
 
 
 def case_from_dict(data: Any, *, source: str = "<case>", lines: dict | None = None,

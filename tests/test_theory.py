@@ -42,11 +42,10 @@ def test_biesel_table(kh, h_over_s, cg_over_c):
     assert stroke_for_height(0.1, omega, depth, G) == pytest.approx(0.1 / h_over_s, rel=1e-5)
 
 
-def test_local_table_copy_matches_shared():
-    if not SHARED_TABLE.exists():
-        pytest.skip("shared reference table not present; the local copy is used")
-    assert _read_table(LOCAL_TABLE) == _read_table(SHARED_TABLE)
+def test_local_table_copy_keeps_source_and_matches_shared():
     assert LOCAL_TABLE.read_text().startswith("# source")
+    if SHARED_TABLE.exists():  # the shared set is present in CI and on developer machines
+        assert _read_table(LOCAL_TABLE) == _read_table(SHARED_TABLE)
 
 
 def test_shallow_limits():

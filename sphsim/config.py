@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 import typing
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -38,6 +39,7 @@ MAX_PARTICLES = 5e7
 MAX_STEPS = 1e15
 MAX_SNAPSHOTS = 1e9
 MAX_VALUES = 100_000  # scalars and containers in a case, aliases expanded
+DX_RANGE = (1e-9, 1e9)  # m: h**2 and 1/h**2 stay well inside float range
 
 
 def _ordered_range(k: str, v: tuple[float, float]) -> tuple[float, float]:
@@ -229,6 +231,7 @@ class Case(_Model):
 # ---------------------------------------------------------------- YAML with line numbers
 
 _STR_TAG = "tag:yaml.org,2002:str"
+_NO_KEY = object()  # a sequence or mapping used as a key
 
 
 def _key_value(node) -> Any:
@@ -242,7 +245,7 @@ def _key_value(node) -> Any:
             return value
         except Exception:
             return node.value
-    return None  # a sequence or mapping as key: safe_load already refused it
+    return _NO_KEY  # safe_load already refused it ("found unhashable key")
 
 
 def _scan(text: str) -> tuple[dict[tuple, int], tuple | None]:
@@ -273,11 +276,11 @@ def _scan(text: str) -> tuple[dict[tuple, int], tuple | None]:
             for k, v in node.value:
                 key = _key_value(k)
                 line = k.start_mark.line + 1
-                if key is None:
+                if key is _NO_KEY:
                     continue
                 if k.tag != "tag:yaml.org,2002:merge":
                     if key in first and dup is None:
-                        dup = (path + (key,), line, first[key])
+                        dup = (path + (str(key),), line, first[key])  # str: a key, not an index
                     first.setdefault(key, line)
                 walk(v, path + (key,))
                 lines[path + (key,)] = line
@@ -520,10 +523,10 @@ def case_from_dict(data: Any, *, source: str = "<case>", lines: dict | None = No
 def _wall_particles(L: float, H: float, dx: float, walls) -> float:
     t = 3 * dx
     n = 0.0
-    side = (H + (t if "bottom" in walls else 0.0)) * t / dx**2
+    side = (H + (t if "bottom" in walls else 0.0)) * t / dx / dx
     n += side * (("left" in walls) + ("right" in walls))
     if "bottom" in walls:
-        n += L * t / dx**2
+        n += L * t / dx / dx
     return n
 
 
@@ -536,7 +539,8 @@ def check_geometry(case: Case, *, source: str = "<case>", lines: dict | None = N
     L, H, dx = case.domain.length, case.domain.height, case.solver.dx
 
     def fail(loc, msg):
-        if _from_override(loc, overridden, lines):
+        # a cross-field check on a block: --set is to blame if it changed anything inside it
+        if _from_override(loc, overridden, {}):
             raise CaseError(msg, path=_path_str(loc), source="--set")
         raise CaseError(msg, path=_path_str(loc), line=_line_of(lines, loc), source=source)
 
@@ -550,14 +554,19 @@ def check_geometry(case: Case, *, source: str = "<case>", lines: dict | None = N
         if b.x[0] < -3 * dx or b.x[1] > L + 3 * dx or b.y[0] < -3 * dx or b.y[1] > H:
             fail(("boundaries", i), f"boundary {b.name!r} x={list(b.x)} y={list(b.y)} lies outside "
                  f"the tank [0, {L}] x [0, {H}]")
+    if not DX_RANGE[0] <= dx <= DX_RANGE[1]:  # h**2, 1/h**2 in the kernels must stay floats
+        fail(("solver", "dx"), f"dx={dx} m is outside the range sphsim handles "
+             f"[{DX_RANGE[0]:g}, {DX_RANGE[1]:g}] m")
     if dx > min(L, H) / 4:
         fail(("solver", "dx"), f"dx={dx} is too coarse for a {L} x {H} tank (need dx <= {min(L, H) / 4})")
-    n_est = sum((b.x[1] - b.x[0]) * (b.y[1] - b.y[0]) for b in case.fluid) / dx**2
+    # divisions, not dx**2: a tiny dx squared underflows to 0 (division by zero), a huge one
+    # overflows (OverflowError); quotients just become inf
+    n_est = sum((b.x[1] - b.x[0]) * (b.y[1] - b.y[0]) for b in case.fluid) / dx / dx
     if n_est > MAX_PARTICLES:
         fail(("solver", "dx"), f"dx={dx} gives about {n_est:.3g} fluid particles (limit {MAX_PARTICLES:.0e})")
     # walls and solid boxes are filled on the lattice too (a box in full before its outline is cut)
     n_all = n_est + _wall_particles(L, H, dx, case.domain.walls) + sum(
-        (b.x[1] - b.x[0]) * (b.y[1] - b.y[0]) / dx**2 for b in case.boundaries)
+        (b.x[1] - b.x[0]) * (b.y[1] - b.y[0]) / dx / dx for b in case.boundaries)
     if n_all > MAX_PARTICLES:
         fail(("solver", "dx"), f"dx={dx} gives about {n_all:.3g} particles with the walls and "
              f"boundaries of a {L} x {H} tank (limit {MAX_PARTICLES:.0e})")
@@ -617,6 +626,14 @@ def load_case(path: str | Path, overrides: list[str] | None = None) -> Case:
     return case_from_text(_decode(raw, src), source=src, overrides=overrides)
 
 
+_YAML_BREAK = re.compile("\r\n|[\r\n\x85\u2028\u2029]")  # line breaks as yaml counts them
+
+
+def _yaml_line(text: str, pos: int) -> int:
+    """1-based line of character `pos`, counted the way yaml's marks count lines."""
+    return len(_YAML_BREAK.findall(text, 0, pos)) + 1
+
+
 def _bad_scalar_line(text: str) -> int | None:
     """Line of the first scalar that yaml cannot turn into a value (e.g. the date 2024-13-45)."""
     try:
@@ -651,7 +668,7 @@ def case_from_text(text: str | bytes, *, source: str = "<case>",
         data = yaml.safe_load(text)
     except yaml.reader.ReaderError as e:  # a control character, no line mark of its own
         raise CaseError(f"malformed YAML: {str(e).splitlines()[0]}", source=source,
-                        line=text.count("\n", 0, e.position) + 1) from None
+                        line=_yaml_line(text, e.position)) from None
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None) or getattr(e, "context_mark", None)
         problem = getattr(e, "problem", None) or (str(e).splitlines() or ["unreadable"])[0]

@@ -12,11 +12,11 @@ import math
 import re
 import typing
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Optional, Annotated, Any, Literal
 
 import yaml
 from pydantic import (BaseModel, BeforeValidator, ConfigDict, Field, ValidationError,
-                      field_validator)
+                      field_validator, model_validator)
 
 from .errors import CaseError
 
@@ -168,7 +168,41 @@ class Solver(_Model):
         return v
 
 
+class Wavemaker(_Model):
+    """Piston wavemaker at the upstream end (replaces the left wall): three particle layers
+    moving as X(t) = (S/2) r(t) sin(omega t), r a half-cosine ramp over `ramp_periods`."""
+
+    type: Literal["piston"] = _f("piston", "", "kind of wavemaker")
+    wave_height: Optional[Pos] = _f(None, "m", "target wave height H; the stroke follows from Biesel")
+    period: Optional[Pos] = _f(None, "s", "wave period T")
+    kh: Optional[Pos] = _f(None, "", "relative depth k h, instead of the period")
+    stroke: Optional[Pos] = _f(None, "m", "full stroke S, instead of the wave height")
+    ramp_periods: NonNeg = _f(2.0, "periods", "length of the smooth start-up ramp")
+    second_order: bool = _f(False, "", "add Madsen's (1971) second-order stroke correction")
+    x: Optional[Float] = _f(None, "m", "rest position of the paddle face (default: S/2 + 3 dx, "
+                                       "on the lattice)")
+
+    @model_validator(mode="after")
+    def _enough(self):
+        if (self.wave_height is None) == (self.stroke is None):
+            raise ValueError("give exactly one of wave_height and stroke")
+        if (self.period is None) == (self.kh is None):
+            raise ValueError("give exactly one of period and kh")
+        return self
+
+
+class Damping(_Model):
+    """Sponge layer at the downstream end (DualSPHysics' quadratic profile)."""
+
+    x0: Optional[Float] = _f(None, "m", "start of the layer (default: one wave length before "
+                                        "the end of the tank)")
+    length: Optional[Pos] = _f(None, "m", "length of the layer (default: to the end of the tank)")
+    r_max: Pos = _f(10.0, "1/s", "relaxation rate at the end of the layer")
+
+
 class Probes(_Model):
+    gauges: list[Float] = _f([], "m", "x positions of wave gauges (free-surface elevation)")
+    points: list[Range] = _f([], "m", "(x, y) points recording velocity and pressure")
     surge_front: bool = _f(False, "", "record the x of the foremost fluid particle (dam-break front)")
     boundary_forces: bool = _f(
         False, "", "record the force per unit length of the fluid on each boundary tag")
@@ -202,6 +236,8 @@ class Case(_Model):
     boundaries: list[Boundary] = Field(default_factory=list, description="extra solid boundaries")
     physics: Physics = Field(default_factory=Physics)
     solver: Solver
+    wavemaker: Optional[Wavemaker] = Field(None, description="piston wavemaker")
+    damping: Optional[Damping] = Field(None, description="damping layer at the downstream end")
     probes: Probes = Field(default_factory=Probes)
     output: Output = Field(default_factory=Output)
     reference: Reference = Field(default_factory=Reference)
@@ -592,6 +628,32 @@ def check_geometry(case: Case, *, source: str = "<case>", lines: dict | None = N
     if not steps <= MAX_STEPS:
         fail(("solver", "end_time"), f"end_time={so.end_time} s needs about {steps:.3g} time steps "
              f"of dt = {dt:.3g} s (limit {MAX_STEPS:.0e})")
+    wm = case.wavemaker
+    if wm is not None:
+        if "left" in case.domain.walls:
+            fail(("domain", "walls"), "the piston wavemaker replaces the left wall: remove 'left' "
+                 "from domain.walls")
+        if wm.kh is not None and not 1e-3 <= wm.kh <= 50:
+            fail(("wavemaker", "kh"), f"kh={wm.kh} is outside [0.001, 50]")
+        if wm.period is not None and not wm.period * math.sqrt(case.g / case.fluid_depth) > 0.05:
+            fail(("wavemaker", "period"), f"period={wm.period} s is too short for the depth")
+        if wm.x is not None and not 0 < wm.x < L / 2:
+            fail(("wavemaker", "x"), f"paddle position x={wm.x} must lie in (0, {L / 2})")
+    for i, xg in enumerate(case.probes.gauges):
+        if not 0 <= xg <= L:
+            fail(("probes", "gauges", i), f"gauge x={xg} lies outside the tank [0, {L}]")
+    for i, (xp, yp) in enumerate(case.probes.points):
+        if not (0 <= xp <= L and 0 <= yp <= H):
+            fail(("probes", "points", i), f"probe ({xp}, {yp}) lies outside the tank")
+    d = case.damping
+    if d is not None:
+        if d.x0 is not None and not 0 < d.x0 < L:
+            fail(("damping", "x0"), f"damping x0={d.x0} must lie inside the tank (0, {L})")
+        if d.length is not None and d.length > L:
+            fail(("damping", "length"), f"damping length {d.length} is longer than the tank {L}")
+        if d.x0 is None and d.length is None and wm is None:
+            fail(("damping",), "give damping.x0 or damping.length (the default, one wave length, "
+                 "needs a wavemaker)")
     snaps = so.end_time / case.output.snapshot_interval
     if not snaps <= MAX_SNAPSHOTS:
         fail(("output", "snapshot_interval"), f"snapshot_interval={case.output.snapshot_interval} s "

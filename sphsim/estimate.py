@@ -30,12 +30,15 @@ class Estimate:
     h: float
     snapshots: int
     output_bytes: float
+    notes: list
+
 
     def format(self) -> str:
         lines = ["# estimate"]
         lines.append("particles: " + ", ".join(f"{k} {v}" for k, v in self.counts.items()))
         lines.append("by tag: " + ", ".join(f"{k} {v}" for k, v in self.by_tag.items()))
         lines.append(f"h = {self.h:.4g} m, c0 = {self.c0:.4g} m/s")
+        lines += self.notes
         lines.append(f"dt: {self.dt_rest:.3g} s at rest, {self.dt_moving:.3g} s at the free-fall "
                      f"speed sqrt(2 g H)")
         lines.append(f"steps: about {self.steps}")
@@ -71,6 +74,14 @@ def estimate(case) -> Estimate:
     n = p.n
     snaps = int(so.end_time / case.output.snapshot_interval) + 2
     per = 4 if case.output.precision == "float32" else 8
+    notes = []
+    if scene.wavemaker is not None:
+        wm = scene.wavemaker
+        notes.append(wm.describe())
+        notes.append(f"H/dx = {wm.H / case.solver.dx:.3g}, group speed {wm.cg:.4g} m/s")
+    if scene.damping is not None:
+        x0, length, r = scene.damping
+        notes.append(f"damping layer: x from {x0:.4g} m over {length:.4g} m, r_max = {r:g} 1/s")
     return Estimate(counts, by_tag, dt_rest, dt_moving, steps,
                     BASE_MEMORY + BYTES_PER_PARTICLE * n, n * steps / PARTICLE_STEPS_PER_SECOND,
-                    case.c0, case.h, snaps, snaps * n * (6 * per + 1))
+                    case.c0, case.h, snaps, snaps * n * (6 * per + 1), notes)

@@ -39,12 +39,36 @@ def surge_front(x, kind):
 
 
 class Observers:
-    def __init__(self, case):
+    def __init__(self, case, scene=None):
         self.gx, self.gy = case.physics.gravity
         self.front = case.probes.surge_front
         self.fields: dict[str, tuple[str, str]] = {}
         if self.front:
             self.fields["front_x"] = ("m", "x of the foremost fluid particle (surge front)")
+        self.gauges = np.asarray(case.probes.gauges, dtype=float)
+        self.points = np.asarray(case.probes.points, dtype=float).reshape(-1, 2)
+        self.wm = scene.wavemaker if scene is not None else None
+        self.h = case.h
+        self.dz = 0.25 * case.solver.dx
+        self.top = case.domain.height
+        if self.gauges.size or self.points.size:
+            from .gauges import make_gauges
+            self.gauge_levels, self.probe_values = make_gauges(case.solver.kernel)
+        self.depth = max(b.y[1] for b in case.fluid)
+        for k, xg in enumerate(self.gauges):
+            self.fields[f"eta_{k}"] = ("m", f"free-surface elevation above still water at gauge "
+                                            f"{k}, x = {xg:g} m")
+            if self.wm is not None:
+                self.fields[f"eta_theory_{k}"] = (
+                    "m", f"linear-theory elevation at gauge {k}, x = {xg:g} m (ramp carried at "
+                         "the group speed)")
+        for k, (xp, yp) in enumerate(self.points):
+            for q, unit, what in (("u", "m s-1", "x velocity"), ("v", "m s-1", "y velocity"),
+                                  ("p", "Pa", "pressure")):
+                self.fields[f"probe_{q}_{k}"] = (unit, f"{what} at probe {k}, ({xp:g}, {yp:g}) m")
+        if self.wm is not None:
+            self.fields["piston_x"] = ("m", "piston displacement from its rest position")
+            self.fields["piston_u"] = ("m s-1", "piston velocity")
         self.tags: list[str] = []
         if case.probes.boundary_forces:
             from .scene import build_tag_names
@@ -64,6 +88,30 @@ class Observers:
                "particles_lost": float(np.count_nonzero(p.kind == LOST))}
         if self.front:
             row["front_x"] = surge_front(p.x, p.kind)
+        if (self.gauges.size or self.points.size) and solver is not None:
+            g = solver.grid
+            if self.gauges.size:
+                eta = self.gauge_levels(self.gauges, self.h, self.top, self.dz, p.x, p.y, p.m, p.rho,
+                                        p.kind, solver.cell_start, g.xmin, g.ymin, g.size, g.nx,
+                                        g.ny, self.h) - self.depth
+                for k in range(self.gauges.size):
+                    row[f"eta_{k}"] = eta[k]
+            if self.points.size:
+                vals = self.probe_values(self.points[:, 0], self.points[:, 1], p.x, p.y, p.u, p.v,
+                                         p.p, p.m, p.rho, p.kind, solver.cell_start, g.xmin,
+                                         g.ymin, g.size, g.nx, g.ny, self.h)
+                for k in range(self.points.shape[0]):
+                    row[f"probe_u_{k}"], row[f"probe_v_{k}"], row[f"probe_p_{k}"] = vals[:, k]
+        if self.wm is not None:
+            from .motion import ramp
+            wm = self.wm
+            d, v, _ = wm.kinematics()(state.t)
+            row["piston_x"], row["piston_u"] = d[0], v[0]
+            for k, xg in enumerate(self.gauges):
+                lag = (xg - wm.x) / wm.cg
+                r = ramp(state.t - lag, wm.ramp_time)[0] if state.t > lag else 0.0
+                row[f"eta_theory_{k}"] = r * 0.5 * wm.H * np.cos(wm.k * (xg - wm.x)
+                                                               - wm.omega * state.t)
         if self.tags and solver is not None:
             f = solver.boundary_force
             for k, t in enumerate(p.tags):

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .config import Case
+from .motion import from_config
 from .neighbours import Grid
 from .particles import BOUNDARY, FLUID, Particles
 from .terms.eos import tait_density
@@ -23,8 +24,10 @@ WALL_LAYERS = 3
 class Scene:
     particles: Particles
     grid: Grid
-    motions: dict  # tag index -> Motion config, for boundaries that move
+    motions: dict  # tag index -> motion.Kinematics, for boundaries that move
     solid_boxes: list  # (x0, x1, y0, y1) of solids fluid may not enter, tank walls included
+    wavemaker: object = None  # wavemaker.PistonDesign
+    damping: tuple | None = None  # (x0, length, r_max) of the sponge layer
 
 
 def _lattice(x0, x1, y0, y1, dx):
@@ -54,7 +57,37 @@ def build_tag_names(case: Case) -> list[tuple[str, bool]]:
     """(tag, is_boundary) in the order build_scene numbers them."""
     walls = [w for w in ("left", "right", "bottom") if w in case.domain.walls]
     return ([(b.name, False) for b in case.fluid] + [(w, True) for w in walls]
-            + [(b.name, True) for b in case.boundaries])
+            + [(b.name, True) for b in case.boundaries]
+            + ([("piston", True)] if case.wavemaker is not None else []))
+
+
+def still_water_depth(case: Case) -> float:
+    return max(b.y[1] for b in case.fluid)
+
+
+def resolve_wavemaker(case: Case):
+    if case.wavemaker is None:
+        return None
+    from .wavemaker import design
+    return design(case.wavemaker, still_water_depth(case), case.solver.dx, case.g)
+
+
+def resolve_damping(case: Case, wm) -> tuple | None:
+    """(x0, length, r_max) of the damping layer; default length one wave length."""
+    d = case.damping
+    if d is None:
+        return None
+    L = case.domain.length
+    length = d.length
+    if length is None:
+        if d.x0 is not None:
+            length = L - d.x0
+        elif wm is not None:
+            length = wm.wavelength
+        else:
+            length = 0.25 * L
+    x0 = d.x0 if d.x0 is not None else L - length
+    return (x0, length, d.r_max)
 
 
 def build_scene(case: Case) -> Scene:
@@ -68,9 +101,10 @@ def build_scene(case: Case) -> Scene:
     motions = {}
 
     boxes = [(b.x[0], b.x[1], b.y[0], b.y[1]) for b in case.boundaries]
+    wm = resolve_wavemaker(case)
     for b in case.fluid:
         x, y = _lattice(b.x[0], b.x[1], b.y[0], b.y[1], dx)
-        keep = np.ones(x.size, bool)
+        keep = np.ones(x.size, bool) if wm is None else x > wm.x
         tol = 0.5 * dx - 1e-9 * dx
         for (a0, a1, c0, c1) in boxes:
             keep &= ~((x > a0 - tol) & (x < a1 + tol) & (y > c0 - tol) & (y < c1 + tol))
@@ -97,7 +131,14 @@ def build_scene(case: Case) -> Scene:
         x, y = x[keep], y[keep]
         tag_names.append(b.name)
         if b.motion.type != "fixed":
-            motions[len(tag_names) - 1] = b.motion
+            motions[len(tag_names) - 1] = from_config(b.motion)
+        xs.append(x); ys.append(y); kinds.append(np.full(x.size, BOUNDARY))
+        tags.append(np.full(x.size, len(tag_names) - 1)); rhos.append(np.full(x.size, rho0))
+
+    if wm is not None:
+        x, y = _lattice(wm.x - WALL_LAYERS * dx, wm.x, 0.0, H, dx)
+        tag_names.append("piston")
+        motions[len(tag_names) - 1] = wm.kinematics()
         xs.append(x); ys.append(y); kinds.append(np.full(x.size, BOUNDARY))
         tags.append(np.full(x.size, len(tag_names) - 1)); rhos.append(np.full(x.size, rho0))
 
@@ -116,5 +157,6 @@ def build_scene(case: Case) -> Scene:
         solids.append((L, np.inf, -np.inf, np.inf))
     if "bottom" in case.domain.walls:
         solids.append((-np.inf, np.inf, -np.inf, 0.0))
-    return Scene(parts, grid, motions, solids + [(b.x[0], b.x[1], b.y[0], b.y[1])
-                                                 for b in case.boundaries if b.motion.type == "fixed"])
+    solids += [(b.x[0], b.x[1], b.y[0], b.y[1]) for b in case.boundaries
+               if b.motion.type == "fixed"]
+    return Scene(parts, grid, motions, solids, wm, resolve_damping(case, wm))

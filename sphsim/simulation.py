@@ -89,7 +89,7 @@ class Simulation:
         self.solver = make_solver(case, self.scene)
         self.motions = Motions(self.scene.motions)
         self.solver.attach_motions(self.motions)
-        self.observers = Observers(case)
+        self.observers = Observers(case, self.scene)
         self.ckpt_path = checkpoint_path(case.output.path)
         self.resumed = resume
         if resume:

@@ -9,6 +9,7 @@ from pathlib import Path
 from .dam_break import front_comparison, plot_front
 from .hydrostatic import hydrostatic_comparison
 from .result import open_result
+from .waves import plot_gauges, wave_analysis
 
 
 def postprocess(path, outdir=None) -> dict:
@@ -40,6 +41,21 @@ def postprocess(path, outdir=None) -> dict:
             (out / "hydrostatic.json").write_text(json.dumps(h, indent=2))
             summary["hydrostatic"] = h
             summary["files"].append(str(out / "hydrostatic.json"))
+        if res.case.wavemaker is not None:
+            wa = wave_analysis(res)
+            keys = ["gauge", "x", "H1", "H_theory", "H_error", "H2", "H3", "mean_level", "phase",
+                    "phase_theory", "H_zero_crossing", "T_zero_crossing", "t0", "t1", "window_ok"]
+            with open(out / "gauges.csv", "w", newline="") as f:
+                w = csv.writer(f)
+                w.writerow(keys)
+                for r in wa["gauges"]:
+                    w.writerow([r.get(k, "") for k in keys])
+            (out / "waves.json").write_text(json.dumps(wa, indent=2))
+            plot_gauges(res, wa, out / "gauges_vs_theory.png")
+            summary["waves"] = {k: wa.get(k) for k in ("H_over_dx", "first_gauge",
+                                                       "decay_per_wavelength", "reflection")}
+            summary["files"] += [str(out / n) for n in ("gauges.csv", "waves.json",
+                                                        "gauges_vs_theory.png")]
         (out / "summary.json").write_text(json.dumps(summary, indent=2))
         return summary
     finally:

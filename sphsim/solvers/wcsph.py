@@ -23,6 +23,7 @@ import time
 import numba as nb
 import numpy as np
 
+from ..damping import apply_damping
 from ..kernels import get_kernel
 from ..neighbours import bin_particles
 from ..particles import BOUNDARY, FLUID, LOST
@@ -226,6 +227,7 @@ class WCSPH:
         self.boundary_force = {k: np.zeros(shape) for k in ("px", "py", "vx", "vy")}
         has_boundary = bool(np.any(scene.particles.kind == BOUNDARY))
         self.wall_pressure = make_wall_pressure(so.kernel) if has_boundary else None
+        self.damping = scene.damping
         self.motions = None
         self.cell = None
         self.cell_start = None
@@ -287,6 +289,10 @@ class WCSPH:
         _verlet_update(parts.x, parts.y, parts.u, parts.v, parts.rho, parts.u1, parts.v1,
                        parts.rho1, parts.ax, parts.ay, parts.drho, parts.kind, dt,
                        state.step % EULER_EVERY == 0)
+        if self.damping is not None:
+            x0, length, r_max = self.damping
+            apply_damping(parts.x, parts.u, parts.v, parts.u1, parts.v1, parts.kind, x0, length,
+                          r_max, dt, 1.0)
         if self.motions:
             self.motions.apply(parts, state.t + dt)
         state.t += dt

@@ -1,0 +1,39 @@
+# Numerical wave tank: regular waves from a piston wavemaker, absorbed by a damping layer.
+# Depth h = 0.5 m, T = 1.0 s, H = 0.05 m (kh = 2.1, L = 1.51 m, H/L = 0.033); gauges from two
+# depths off the paddle every half wave length over four wave lengths, plus two gauges a
+# quarter wave length off the grid for the reflection analysis (Goda & Suzuki 1976).
+# Run:  sphsim run cases/wave_tank.yaml && sphsim postprocess wave_tank.nc
+# Cost: dx = 0.01 (H/dx = 5): about 47,000 particles, 130,000 steps, about 25 min on two cores
+#       (`sphsim check cases/wave_tank.yaml` prints the estimate). Reference: linear theory, Biesel.
+name: wave_tank
+description: piston wave tank, h = 0.5 m, T = 1 s, H = 0.05 m
+domain:
+  length: 8.5
+  height: 0.7
+  walls: [right, bottom]
+fluid:
+  - name: water
+    x: [0.0, 8.5]
+    y: [0.0, 0.5]
+wavemaker:
+  type: piston
+  wave_height: 0.05
+  period: 1.0
+  ramp_periods: 2
+damping:
+  length: 1.6
+  r_max: 10.0
+physics:
+  sound_speed_factor: 10.0
+  viscosity: {model: artificial, alpha: 0.01}
+  density_diffusion: {enabled: true, delta: 0.1}
+solver:
+  dx: 0.01
+  end_time: 15.0
+probes:
+  gauges: [1.1, 1.855, 2.61, 3.365, 4.12, 4.875, 5.63, 6.385, 6.0, 6.76]
+  points: [[2.61, 0.35], [2.61, 0.15]]
+output:
+  path: wave_tank.nc
+  snapshot_interval: 0.5
+  series_interval: 0.02

@@ -3,7 +3,7 @@
 # depths off the paddle every half wave length over four wave lengths, plus two gauges a
 # quarter wave length off the grid for the reflection analysis (Goda & Suzuki 1976).
 # Run:  sphsim run cases/wave_tank.yaml && sphsim postprocess wave_tank.nc
-# Cost: dx = 0.01 (H/dx = 5): about 47,000 particles, 130,000 steps, about 25 min on two cores
+# Cost: dx = 0.01 (H/dx = 5): about 45,000 particles, 100,000 steps, about 30 min on two cores
 #       (`sphsim check cases/wave_tank.yaml` prints the estimate). Reference: linear theory, Biesel.
 name: wave_tank
 description: piston wave tank, h = 0.5 m, T = 1 s, H = 0.05 m
@@ -29,6 +29,12 @@ physics:
   density_diffusion: {enabled: true, delta: 0.1}
 solver:
   dx: 0.01
+  # Wendland C2 with h = 1.7 dx, not the seed's quartic with h = 1.3 dx: on a short version
+  # of this tank at dx = 0.02 the wave height 1 m from the paddle was 40% of the target with
+  # the quartic, 86% with Wendland at 1.3 dx, 96% with Wendland at 1.7 dx
+  # (scripts/kernel_waves.py, docs/validation/waves.md)
+  kernel: wendland
+  h_factor: 1.7
   end_time: 15.0
 probes:
   gauges: [1.1, 1.855, 2.61, 3.365, 4.12, 4.875, 5.63, 6.385, 6.0, 6.76]

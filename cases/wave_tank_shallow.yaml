@@ -1,0 +1,40 @@
+# Numerical wave tank in intermediate-to-shallow water: kh = 0.6 (T = 2.5 s, L = 5.24 m) in
+# h = 0.5 m, H = 0.05 m (H/L = 0.0095). Gauges every half wave length over four wave lengths
+# from two depths off the paddle, two extra gauges off that grid for the reflection analysis.
+# Run:  sphsim run cases/wave_tank_shallow.yaml && sphsim postprocess wave_tank_shallow.nc
+# Cost: dx = 0.01 (H/dx = 5): about 135,000 particles; `sphsim check` gives steps and time
+#       (hours with WCSPH on two cores). Reference: linear theory, Biesel.
+name: wave_tank_shallow
+description: piston wave tank, h = 0.5 m, kh = 0.6, H = 0.05 m
+domain:
+  length: 27.0
+  height: 0.7
+  walls: [right, bottom]
+fluid:
+  - name: water
+    x: [0.0, 27.0]
+    y: [0.0, 0.5]
+wavemaker:
+  type: piston
+  wave_height: 0.05
+  kh: 0.6
+  ramp_periods: 2
+damping:
+  length: 5.3
+  r_max: 5.0
+physics:
+  sound_speed_factor: 10.0
+  viscosity: {model: artificial, alpha: 0.01}
+  density_diffusion: {enabled: true, delta: 0.1}
+solver:
+  dx: 0.01
+  kernel: wendland  # see cases/wave_tank.yaml
+  h_factor: 1.7
+  end_time: 30.0
+probes:
+  gauges: [1.1, 3.718, 6.336, 8.954, 11.572, 14.19, 16.808, 19.426, 21.0, 20.5]
+  points: [[6.336, 0.35], [6.336, 0.15]]
+output:
+  path: wave_tank_shallow.nc
+  snapshot_interval: 1.0
+  series_interval: 0.04

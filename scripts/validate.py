@@ -1,9 +1,10 @@
 """`make validate`: the fine versions of the bundled cases, tables and plots in docs/validation/.
 
-Runs cases/hydrostatic.yaml (dx = 0.0125, 2 s) and cases/dam_break.yaml (dx = 0.01, 1 s, the
-DualSPHysics CaseDambreakVal2D resolution), postprocesses them and writes
-docs/validation/core.md with the figures and the command that made them. About 5 minutes on
-two cores.
+Runs cases/hydrostatic.yaml (dx = 0.0125, 2 s), cases/dam_break.yaml (dx = 0.01, 1 s, the
+DualSPHysics CaseDambreakVal2D resolution) and cases/wave_tank.yaml (dx = 0.02 and 0.01),
+postprocesses them and writes docs/validation/core.md and wave_tank.md with the figures and
+the commands that made them. About 5 minutes without the wave tank (`--no-waves`), about an
+hour with it, on two cores. `--post-only` redoes the tables from the result files.
 """
 
 from __future__ import annotations
@@ -91,6 +92,48 @@ def main():
               "![front](dam_break_front.png)", ""]
     (DOCS / "core.md").write_text("\n".join(lines))
     print(f"wrote {DOCS / 'core.md'}")
+    if "--no-waves" not in sys.argv:
+        waves()
+
+
+def waves():
+    """cases/wave_tank.yaml at H/dx = 2.5 and 5: height, decay, reflection and their cost."""
+    import xarray as xr
+
+    lines = ["# Wave tank, cases/wave_tank.yaml (h = 0.5 m, T = 1 s, H = 0.05 m, kh = 2.08)", "",
+             "Made by `make validate` (scripts/validate.py). Targets (issue 3): first-gauge height "
+             "within 3% of Biesel at H/dx >= 10, decay below 3% per wave length over four wave "
+             "lengths, reflection below 5%.", "",
+             "| dx [m] | H/dx | particles | steps | wall [s] | wall / simulated s | H1 error at "
+             "first gauge | decay per wave length | K_r |", "|---|---|---|---|---|---|---|---|---|"]
+    details = []
+    for dx in ("0.02", "0.01"):
+        name = f"wave_tank_dx{dx}"
+        path, post, _, _, _ = run("wave_tank", name, f"solver.dx={dx}")
+        wa = json.loads((post / "waves.json").read_text())
+        with xr.open_dataset(path, group="series") as ser, xr.open_dataset(path) as snaps:
+            steps = int(ser["step"].values[-1])
+            wall = float(ser["wall_time"].values[-1])
+            t_end = float(ser["time"].values[-1])
+            npart = snaps.sizes["particle"]
+        fg = wa.get("first_gauge", {})
+        refl = wa.get("reflection", {})
+        lines.append(f"| {dx} | {wa['H_over_dx']:.3g} | {npart} | {steps} | {wall:.0f} | "
+                     f"{wall / t_end:.1f} | {fg.get('H_error', float('nan')):+.1%} | "
+                     f"{wa.get('decay_per_wavelength', float('nan')):.1%} | "
+                     f"{refl.get('K_r', float('nan')):.3f} |")
+        shutil.copy(post / "gauges_vs_theory.png", DOCS / f"{name}_gauges.png")
+        shutil.copy(post / "gauges.csv", DOCS / f"{name}_gauges.csv")
+        details += ["", f"## dx = {dx}: per gauge", "",
+                    "| x [m] | H1 [m] | error | H2/H1 | window [s] |", "|---|---|---|---|---|"]
+        for g in wa["gauges"]:
+            if "H_error" in g:
+                short = "" if g["window_ok"] else " (short)"
+                details.append(f"| {g['x']:.3f} | {g['H1']:.4f} | {g['H_error']:+.1%} | "
+                               f"{g['H2'] / g['H1']:.3f} | {g['t0']:.1f} - {g['t1']:.1f}{short} |")
+        details += ["", f"![gauges]({name}_gauges.png)"]
+    (DOCS / "wave_tank.md").write_text("\n".join(lines + details) + "\n")
+    print(f"wrote {DOCS / 'wave_tank.md'}")
 
 
 if __name__ == "__main__":

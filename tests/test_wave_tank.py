@@ -1,0 +1,52 @@
+"""Short coarse wave tank (cases/wave_tank.yaml cut to 3 m, dx = 0.025, H/dx = 2): the
+first-harmonic height two depths from the paddle within 15% of Biesel's."""
+
+import math
+
+import numpy as np
+import pytest
+
+from sphsim.config import load_case
+from sphsim.post.result import open_result
+from sphsim.post.waves import harmonic_fit, wave_analysis
+from sphsim.simulation import Simulation
+from tests.conftest import CASES
+
+
+@pytest.fixture(scope="module")
+def tank(tmp_path_factory):
+    out = tmp_path_factory.mktemp("wt") / "wt.nc"
+    case = load_case(CASES / "wave_tank.yaml", [
+        f"output.path={out}", "solver.dx=0.025", "solver.end_time=5.0", "domain.length=3.0",
+        "fluid[0].x=[0,3.0]", "damping.length=1.2", "wavemaker.ramp_periods=1",
+        "probes.gauges=[1.05,1.3]", "probes.points=[[1.05,0.3]]", "output.snapshot_interval=1.0"])
+    res = Simulation(case).run()
+    assert res.status == "finished"
+    r = open_result(out)
+    yield case, r
+    r.close()
+
+
+def test_height_near_paddle_within_15_percent_of_biesel(tank):
+    case, r = tank
+    s = r.series
+    t = s["time"].values
+    m = t >= 3.0  # the ramped front passed 1.05 m at about 1 + 1.2 s
+    _, a, b, _ = harmonic_fit(t[m], s["eta_0"].values[m], 2 * math.pi)
+    H1 = 2 * math.hypot(a[0], b[0])
+    assert abs(H1 / 0.05 - 1) < 0.15, H1
+    # the run recorded the theoretical elevation and the paddle motion beside it
+    th = s["eta_theory_0"].values[m]
+    assert np.max(th) == pytest.approx(0.025, rel=0.02)
+    assert np.max(np.abs(s["piston_x"].values)) == pytest.approx(
+        0.5 * 0.05 / 1.71422593, rel=5e-3)  # sampled every 0.02 s
+
+
+def test_postprocess_tables(tank):
+    case, r = tank
+    wa = wave_analysis(r, window=(3.0, 5.0))
+    g = wa["gauges"][0]
+    assert g["samples"] > 50 and abs(g["H_error"]) < 0.15
+    assert abs(g["T_zero_crossing"] - 1.0) < 0.05
+    p = wa["probes"][0]
+    assert abs(p["p_error"]) < 0.3 and abs(p["u_error"]) < 0.3, p

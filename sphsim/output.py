@@ -81,11 +81,15 @@ class ResultWriter:
                                     "checkpoint records (was it replaced?)")
             self.set_status("running")
 
-    def _open(self, mode):
-        try:
-            return netCDF4.Dataset(self.path, mode)
-        except OSError as e:
-            raise CaseError(f"cannot open result file {self.path}: {e}") from None
+    def _open(self, mode, tries: int = 20):
+        """Open the result file, retrying for a while: another process may hold it briefly."""
+        for k in range(tries):
+            try:
+                return netCDF4.Dataset(self.path, mode)
+            except OSError as e:
+                if k == tries - 1:
+                    raise CaseError(f"cannot open result file {self.path}: {e}") from None
+                time.sleep(min(0.05 * 2**k, 2.0))
 
     def _create(self, parts):
         self.path.parent.mkdir(parents=True, exist_ok=True)

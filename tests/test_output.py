@@ -88,6 +88,37 @@ def test_resume_refuses_other_case(tmp_path):
         Simulation(other, resume=True)
 
 
+def test_run_survives_a_reader_holding_the_file(tmp_path):
+    """A user's xarray session (with HDF5 file locking on) holding the result open must not
+    stop the run, which opens the file for every write."""
+    out = tmp_path / "held.nc"
+    args = [sys.executable, "-m", "sphsim.cli", "run", str(CASES / "dam_break.yaml"),
+            "--set", f"output.path={out}", "--set", "solver.dx=0.04",
+            "--set", "solver.end_time=0.6", "--set", "output.snapshot_interval=0.01", "--quiet"]
+    env = {k: v for k, v in os.environ.items() if k != "HDF5_USE_FILE_LOCKING"}
+    env["PYTHONPATH"] = str(ROOT)
+    reader = ("import sys, time, xarray as xr\n"
+              "ds = xr.open_dataset(sys.argv[1])\n"
+              "print(ds.sizes['time'], flush=True)\n"
+              "time.sleep(30)\n")
+    proc = subprocess.Popen(args, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    deadline = time.time() + 120
+    while not out.exists() and time.time() < deadline:
+        time.sleep(0.02)
+    time.sleep(0.5)
+    held = subprocess.Popen([sys.executable, "-c", reader, str(out)], env=env,
+                            stdout=subprocess.PIPE, text=True)
+    try:
+        assert held.stdout.readline().strip().isdigit()  # the reader has the file open
+        _, err = proc.communicate(timeout=240)
+        assert proc.returncode == 0, err
+    finally:
+        held.kill()
+    ds = xr.open_dataset(out)
+    assert ds.attrs["status"] == "finished" and ds.sizes["time"] >= 50
+
+
 def test_sigkill_leaves_readable_file_and_resumes(tmp_path):
     out = tmp_path / "k.nc"
     args = [sys.executable, "-m", "sphsim.cli", "run", str(CASES / "dam_break.yaml"),

@@ -24,20 +24,29 @@ from .kernels import get_kernel
 from .particles import FLUID
 
 
+@nb.njit(cache=True, inline="always")
+def point_cell(px, pz, xmin, ymin, size, nx, ny):
+    """Cell of a point on the neighbour grid, -1 outside its usable part."""
+    fx = (px - xmin) / size
+    fy = (pz - ymin) / size
+    if fx < 1.0 or fy < 1.0 or fx >= nx - 1 or fy >= ny - 1:
+        return -1
+    return int(fy) * nx + int(fx)
+
+
 @lru_cache(maxsize=None)
 def make_gauges(kernel: str):
     w = get_kernel(kernel)[0]
 
     @nb.njit(cache=True, inline="always")
     def _fraction(px, pz, x, y, m, rho, kind, cell_start, xmin, ymin, size, nx, ny, h):
-        cx = int((px - xmin) / size)
-        cy = int((pz - ymin) / size)
-        if cx < 1 or cy < 1 or cx > nx - 2 or cy > ny - 2:
+        c = point_cell(px, pz, xmin, ymin, size, nx, ny)
+        if c < 0:
             return 0.0
         h2 = 4.0 * h * h
         s = 0.0
         for dyc in range(-1, 2):
-            row = (cy + dyc) * nx + cx
+            row = c + dyc * nx
             for j in range(cell_start[row - 1], cell_start[row + 2]):
                 if kind[j] != FLUID:
                     continue
@@ -78,16 +87,15 @@ def make_gauges(kernel: str):
         out = np.full((3, n), np.nan)
         h2 = 4.0 * h * h
         for k in range(n):
-            cx = int((px[k] - xmin) / size)
-            cy = int((pz[k] - ymin) / size)
-            if cx < 1 or cy < 1 or cx > nx - 2 or cy > ny - 2:
+            c = point_cell(px[k], pz[k], xmin, ymin, size, nx, ny)
+            if c < 0:
                 continue
             sw = 0.0
             su = 0.0
             sv = 0.0
             sp = 0.0
             for dyc in range(-1, 2):
-                row = (cy + dyc) * nx + cx
+                row = c + dyc * nx
                 for j in range(cell_start[row - 1], cell_start[row + 2]):
                     if kind[j] != FLUID:
                         continue

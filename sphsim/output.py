@@ -25,7 +25,7 @@ import numpy as np
 
 from . import __version__
 from .config import case_to_yaml
-from .errors import CaseError
+from .errors import CaseError, RunFailed
 
 SNAPSHOT_FIELDS = {
     "x": ("m", "x position"),
@@ -82,13 +82,18 @@ class ResultWriter:
             self.set_status("running")
 
     def _open(self, mode, tries: int = 20):
-        """Open the result file, retrying for a while: another process may hold it briefly."""
+        """Open the result file, retrying for a while: another process may hold it briefly.
+        Fails with CaseError before the run has written anything, RunFailed once it has."""
         for k in range(tries):
             try:
                 return netCDF4.Dataset(self.path, mode)
             except OSError as e:
                 if k == tries - 1:
-                    raise CaseError(f"cannot open result file {self.path}: {e}") from None
+                    msg = f"cannot open result file {self.path}: {e}"
+                    if getattr(self, "frame", 0):
+                        raise RunFailed(msg + "; the last checkpoint is kept, continue with "
+                                        "--resume") from None
+                    raise CaseError(msg) from None
                 time.sleep(min(0.05 * 2**k, 2.0))
 
     def _create(self, parts):

@@ -44,8 +44,9 @@ class Estimate:
         lines.append(f"steps: about {self.steps}")
         lines.append(f"memory: about {self.memory / 1e6:.0f} MB")
         lines.append(f"output: {self.snapshots} snapshots, about {self.output_bytes / 1e6:.1f} MB")
-        lines.append(f"run time: about {_hms(self.seconds)} on 2 cores "
-                     f"(at {PARTICLE_STEPS_PER_SECOND:.2g} particle-steps/s)")
+        lines.append(f"run time: about {_hms(self.seconds)} on 2 cores (at "
+                     f"{PARTICLE_STEPS_PER_SECOND:.2g} particle-steps/s for h = 1.3 dx, scaled "
+                     "by (1.3 dx / h)^2)")
         return "\n".join(lines)
 
 
@@ -82,6 +83,8 @@ def estimate(case) -> Estimate:
     if scene.damping is not None:
         x0, length, r = scene.damping
         notes.append(f"damping layer: x from {x0:.4g} m over {length:.4g} m, r_max = {r:g} 1/s")
+    # the pair loops' cost grows with the neighbour count, (h / dx)^2
+    rate = PARTICLE_STEPS_PER_SECOND * (1.3 / so.h_factor) ** 2
     return Estimate(counts, by_tag, dt_rest, dt_moving, steps,
-                    BASE_MEMORY + BYTES_PER_PARTICLE * n, n * steps / PARTICLE_STEPS_PER_SECOND,
+                    BASE_MEMORY + BYTES_PER_PARTICLE * n, n * steps / rate,
                     case.c0, case.h, snaps, snaps * n * (6 * per + 1), notes)

@@ -45,7 +45,7 @@ SERIES_BASE = {
     "total_mass": ("kg m-1", "total fluid mass per unit length (lost particles included)"),
     "max_velocity": ("m s-1", "largest fluid speed"),
     "particles_lost": ("1", "fluid particles that left the domain"),
-    "wall_time": ("s", "wall-clock time since the run (or resume) started"),
+    "wall_time": ("s", "wall-clock time of the run, summed over its resumptions"),
 }
 
 

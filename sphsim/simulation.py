@@ -101,6 +101,7 @@ class Simulation:
             self.state = State(parts, float(meta["t"]), int(meta["step"]), float(meta["dt"]))
             self.next = {k: float(meta[f"next_{k}"]) for k in ("snapshot", "series", "checkpoint")}
             self.sched = {k: int(meta[f"sched_{k}"]) for k in ("frames", "rows")}
+            self.wall0 = float(meta.get("wall", 0.0))
             self.writer = ResultWriter(case.output.path, case, parts, self.observers.fields,
                                        resume_at=(self.sched["frames"], self.sched["rows"]))
         else:
@@ -109,6 +110,7 @@ class Simulation:
                                        self.observers.fields, overwrite=overwrite)
             self.next = {"snapshot": 0.0, "series": 0.0, "checkpoint": case.checkpoint_interval}
             self.sched = {"frames": 0, "rows": 0}
+            self.wall0 = 0.0
         self.last = {"snapshot": None, "series": None}
         self.health = None
 
@@ -146,14 +148,15 @@ class Simulation:
 
     def _row(self, dt):
         row = self.observers.measure(self.state, dt, self.solver)
-        row["wall_time"] = time.perf_counter() - self.t_start
+        row["wall_time"] = self.wall0 + time.perf_counter() - self.t_start
         self.writer.add_row(row)
         self.last["series"] = self.state.t
 
     def checkpoint(self) -> None:
         extra = {"resume_key": _resume_key(self.case), "case_yaml": case_to_yaml(self.case),
                  **{f"next_{k}": v for k, v in self.next.items()},
-                 **{f"sched_{k}": v for k, v in self.sched.items()}}
+                 **{f"sched_{k}": v for k, v in self.sched.items()},
+                 "wall": self.wall0 + time.perf_counter() - self.t_start}
         write_checkpoint(self.ckpt_path, self.state, extra)
 
     # ---------------------------------------------------------------- loop
@@ -208,7 +211,8 @@ class Simulation:
         wall = time.perf_counter() - self.t_start
         if status == "failed":
             self.writer.write_snapshot(st.t, parts)
-            self.writer.add_row({**self.observers.measure(st, st.dt, self.solver), "wall_time": wall})
+            self.writer.add_row({**self.observers.measure(st, st.dt, self.solver),
+                                 "wall_time": self.wall0 + wall})
             self.writer.set_status("failed: " + diag.what)
         else:
             self._outputs(st.dt, force=True)

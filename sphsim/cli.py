@@ -80,7 +80,9 @@ def run(case: Path = typer.Argument(..., help="case YAML file"),
                    f"({res.steps / max(res.wall, 1e-9):.1f} steps/s, "
                    f"{res.n_particles * n_steps / max(res.wall, 1e-9):.3g} particle-steps/s; "
                    f"start-up incl. JIT {res.startup:.1f} s)")
-        typer.echo(f"result: {res.path}")
+        import resource
+        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+        typer.echo(f"result: {res.path} (peak memory {peak:.0f} MB)")
         if res.status == "failed":
             raise RunFailed(res.diagnosis.format() + f"\n  output so far kept in {res.path}")
         if res.status == "interrupted":

@@ -1,0 +1,96 @@
+"""Kernel gradient renormalisation (Bonet & Lok 1999; seed §2):
+
+    grad~_i W_ij = L_i grad_i W_ij,   L_i = [ sum_j V_j (x_j - x_i) (x) grad_i W_ij ]^-1,
+
+so that sum_j V_j (f_j - f_i) grad~_i W_ij is exact for linear f wherever the 2x2 moment matrix
+is invertible. Where it is near singular (a particle with too few neighbours, e.g. spray), L_i
+is the identity and the plain gradient is used.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numba as nb
+import numpy as np
+
+from ..kernels import get_kernel
+from ..particles import LOST
+
+
+@lru_cache(maxsize=None)
+def make_renormalisation(kernel: str):
+    dwdr = get_kernel(kernel)[1]
+
+    @nb.njit(cache=True, parallel=True)
+    def renormalisation(x, y, m, rho, kind, cell, cell_start, nx, h, out):
+        """Fill out[i] (n x 2 x 2) with L_i for every particle that is not LOST."""
+        n = x.size
+        h2 = 4.0 * h * h
+        for i in nb.prange(n):
+            a = 0.0
+            b = 0.0
+            c = 0.0
+            d = 0.0
+            if kind[i] != LOST:
+                ci = cell[i]
+                for dyc in range(-1, 2):
+                    row = ci + dyc * nx
+                    for j in range(cell_start[row - 1], cell_start[row + 2]):
+                        dx = x[i] - x[j]
+                        dy = y[i] - y[j]
+                        r2 = dx * dx + dy * dy
+                        if r2 >= h2 or j == i:
+                            continue
+                        r = r2 ** 0.5
+                        F = dwdr(r, h) / r * m[j] / rho[j]
+                        # (x_j - x_i) (x) grad_i W = -(dx, dy) (x) (dx, dy) F
+                        a -= dx * dx * F
+                        b -= dx * dy * F
+                        c -= dy * dx * F
+                        d -= dy * dy * F
+            det = a * d - b * c
+            if abs(det) > 1e-6 * (a * a + d * d) and abs(det) > 0.0:
+                out[i, 0, 0] = d / det
+                out[i, 0, 1] = -b / det
+                out[i, 1, 0] = -c / det
+                out[i, 1, 1] = a / det
+            else:
+                out[i, 0, 0] = 1.0
+                out[i, 0, 1] = 0.0
+                out[i, 1, 0] = 0.0
+                out[i, 1, 1] = 1.0
+
+    return renormalisation
+
+
+@lru_cache(maxsize=None)
+def make_gradient(kernel: str):
+    """Renormalised SPH gradient of a scalar field, sum_j V_j (f_j - f_i) L_i grad_i W_ij."""
+    dwdr = get_kernel(kernel)[1]
+
+    @nb.njit(cache=True, parallel=True)
+    def gradient(x, y, m, rho, kind, f, L, cell, cell_start, nx, h, gx, gy):
+        n = x.size
+        h2 = 4.0 * h * h
+        for i in nb.prange(n):
+            sx = 0.0
+            sy = 0.0
+            if kind[i] != LOST:
+                ci = cell[i]
+                for dyc in range(-1, 2):
+                    row = ci + dyc * nx
+                    for j in range(cell_start[row - 1], cell_start[row + 2]):
+                        dx = x[i] - x[j]
+                        dy = y[i] - y[j]
+                        r2 = dx * dx + dy * dy
+                        if r2 >= h2 or j == i:
+                            continue
+                        r = r2 ** 0.5
+                        F = dwdr(r, h) / r * m[j] / rho[j] * (f[j] - f[i])
+                        sx += dx * F
+                        sy += dy * F
+            gx[i] = L[i, 0, 0] * sx + L[i, 0, 1] * sy
+            gy[i] = L[i, 1, 0] * sx + L[i, 1, 1] * sy
+
+    return gradient

@@ -1,0 +1,45 @@
+"""Kernel gradient renormalisation: gradients of linear fields exact to round-off in the bulk,
+next to walls and at the free surface."""
+
+import numpy as np
+import pytest
+
+from sphsim.config import case_from_text
+from sphsim.neighbours import bin_particles
+from sphsim.particles import FLUID
+from sphsim.scene import build_scene
+from sphsim.terms.renormalisation import make_gradient, make_renormalisation
+
+CASE = """
+domain: {length: 1.0, height: 0.8}
+fluid: [{x: [0, 1.0], y: [0, 0.5]}]
+solver: {dx: 0.02, end_time: 0.1, kernel: KERNEL}
+"""
+
+
+@pytest.mark.parametrize("kernel", ["quartic", "wendland"])
+@pytest.mark.parametrize("jitter", [0.0, 0.2])
+def test_linear_gradient_exact(kernel, jitter):
+    case = case_from_text(CASE.replace("KERNEL", kernel))
+    sc = build_scene(case)
+    p = sc.particles
+    rng = np.random.default_rng(1)
+    fluid = p.kind == FLUID
+    p.x[fluid] += jitter * 0.02 * rng.uniform(-1, 1, fluid.sum())
+    p.y[fluid] += jitter * 0.02 * rng.uniform(-1, 1, fluid.sum())
+    g = sc.grid
+    perm, cs, cell, out = bin_particles(p.x, p.y, np.ones(p.n, bool), g.xmin, g.ymin, g.size,
+                                        g.nx, g.ny)
+    p.reorder(perm)
+    L = np.empty((p.n, 2, 2))
+    make_renormalisation(kernel)(p.x, p.y, p.m, p.rho, p.kind, cell, cs, g.nx, case.h, L)
+    f = 3.0 + 2.0 * p.x - 5.0 * p.y
+    gx = np.empty(p.n); gy = np.empty(p.n)
+    make_gradient(kernel)(p.x, p.y, p.m, p.rho, p.kind, f, L, cell, cs, g.nx, case.h, gx, gy)
+    fl = p.kind == FLUID
+    # every fluid particle: bulk, next to the walls (which take part as neighbours) and the
+    # free surface row
+    np.testing.assert_allclose(gx[fl], 2.0, atol=1e-9)
+    np.testing.assert_allclose(gy[fl], -5.0, atol=1e-9)
+    surface = fl & (p.y > 0.5 - 0.02)
+    assert surface.sum() >= 45

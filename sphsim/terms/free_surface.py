@@ -1,0 +1,125 @@
+"""Free-surface detection, three criteria on the same neighbour loop (seed §2; issue 4):
+
+- arc method (Dilts 2000; Haque & Dilts 2007): each particle i carries a circle of radius R;
+  a neighbour j at distance d < 2R covers the arc of that circle inside j's own circle,
+  centred on the direction to j with half-width acos(d / 2R). A particle whose circle is not
+  fully covered by the arcs of its neighbours (fluid and wall alike) is on the free surface.
+- divergence of position: div r_i = -sum_j V_j x_ij . grad_i W_ij, 2 in full support in 2D;
+  surface where it falls below `div_threshold` (1.5, Lee et al. 2008).
+- density (kernel sum): sum_j V_j W_ij (self included) below `sum_threshold` (0.9).
+The arc method finds a gap of any width, so it flags exactly the particles with open space
+next to them; the two integral criteria depend on thresholds. The arc radius R is the particle
+spacing dx: on the test shapes (tests/test_free_surface.py) R = dx keeps precision 100% and
+recall >= 99% with the particles jittered by up to 0.2 dx, while R = 1.2 dx lets neighbours
+close gaps above surface particles (recall down to 96%).
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numba as nb
+import numpy as np
+
+from ..kernels import get_kernel
+from ..particles import FLUID, LOST
+
+MAX_ARCS = 256
+
+
+@nb.njit(cache=True)
+def _arcs_cover(starts, ends, n, eps):
+    """Whether the arcs [starts[k], ends[k]] (radians, any range, width < 2 pi) cover the circle."""
+    if n == 0:
+        return False
+    two_pi = 2.0 * math.pi
+    s = np.empty(2 * n)
+    e = np.empty(2 * n)
+    m = 0
+    for k in range(n):
+        a = starts[k] % two_pi
+        b = a + (ends[k] - starts[k])
+        if b > two_pi:
+            s[m] = a; e[m] = two_pi; m += 1
+            s[m] = 0.0; e[m] = b - two_pi; m += 1
+        else:
+            s[m] = a; e[m] = b; m += 1
+    order = np.argsort(s[:m])
+    reach = 0.0
+    for k in range(m):
+        i = order[k]
+        if s[i] > reach + eps:
+            return False
+        if e[i] > reach:
+            reach = e[i]
+    return reach >= two_pi - eps
+
+
+@lru_cache(maxsize=None)
+def make_free_surface(kernel: str):
+    w, dwdr = get_kernel(kernel)
+
+    @nb.njit(cache=True, parallel=True)
+    def free_surface(x, y, m, rho, kind, cell, cell_start, nx, h, radius, arc, div, ksum):
+        """Per fluid particle: arc[i] (1 on the surface), div[i] (div r), ksum[i] (sum V W)."""
+        n = x.size
+        h2 = 4.0 * h * h
+        reach2 = min(4.0 * radius * radius, h2)
+        for i in nb.prange(n):
+            arc[i] = 0
+            div[i] = 0.0
+            ksum[i] = 0.0
+            if kind[i] != FLUID:
+                continue
+            starts = np.empty(MAX_ARCS)
+            ends = np.empty(MAX_ARCS)
+            na = 0
+            dv = 0.0
+            ks = m[i] / rho[i] * w(0.0, h)
+            ci = cell[i]
+            for dyc in range(-1, 2):
+                row = ci + dyc * nx
+                for j in range(cell_start[row - 1], cell_start[row + 2]):
+                    if j == i or kind[j] == LOST:
+                        continue
+                    dx = x[i] - x[j]
+                    dy = y[i] - y[j]
+                    r2 = dx * dx + dy * dy
+                    if r2 >= h2:
+                        continue
+                    r = r2 ** 0.5
+                    vol = m[j] / rho[j]
+                    if r > 0.0:
+                        dv -= vol * r * dwdr(r, h)
+                    ks += vol * w(r, h)
+                    if r2 < reach2 and na < MAX_ARCS:
+                        if r == 0.0:
+                            starts[na] = 0.0
+                            ends[na] = 2.0 * math.pi
+                        else:
+                            theta = math.atan2(-dy, -dx)
+                            half = math.acos(r / (2.0 * radius))
+                            starts[na] = theta - half
+                            ends[na] = theta + half
+                        na += 1
+            arc[i] = 0 if _arcs_cover(starts, ends, na, 1e-9) else 1
+            div[i] = dv
+            ksum[i] = ks
+
+    return free_surface
+
+
+def detect(parts, cell, cell_start, grid, h, kernel, radius, div_threshold=1.5,
+           sum_threshold=0.9):
+    """Boolean surface flags of the three criteria for the (cell-sorted) particles; `radius`
+    is the arc radius R (the particle spacing dx)."""
+    n = parts.n
+    arc = np.zeros(n, np.int8)
+    div = np.zeros(n)
+    ksum = np.zeros(n)
+    make_free_surface(kernel)(parts.x, parts.y, parts.m, parts.rho, parts.kind, cell, cell_start,
+                              grid.nx, h, radius, arc, div, ksum)
+    fluid = parts.kind == FLUID
+    return {"arc": fluid & (arc == 1), "divergence": fluid & (div < div_threshold),
+            "density": fluid & (ksum < sum_threshold)}

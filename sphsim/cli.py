@@ -6,7 +6,6 @@ Exit codes: 0 done, 1 run failed (blow-up, internal error), 2 bad input.
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 from typing import List, Optional
 

@@ -9,7 +9,6 @@ a run that never stopped.
 from __future__ import annotations
 
 import math
-import sys
 import time
 from dataclasses import dataclass, field
 
@@ -20,7 +19,7 @@ from .errors import CaseError
 from .health import Diagnosis, HealthCheck
 from .motion import Motions
 from .output import ResultWriter, checkpoint_path, read_checkpoint, write_checkpoint
-from .particles import FLUID, LOST, Particles
+from .particles import Particles
 from .probes import Observers
 from .scene import build_scene
 from .solvers import make_solver

@@ -2,8 +2,6 @@
 
 import json
 
-import numpy as np
-import xarray as xr
 from typer.testing import CliRunner
 
 from sphsim.cli import app

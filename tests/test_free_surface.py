@@ -108,7 +108,6 @@ def test_integral_criteria_find_most_of_a_flat_surface():
 
 
 def test_arc_cover_helper():
-    import math
     full = np.array([0.0, 2.0, 4.0]), np.array([2.5, 4.5, 6.5])
     assert _arcs_cover(full[0], full[1], 3, 1e-9)
     gap = np.array([0.0, 2.0]), np.array([1.5, 4.0])

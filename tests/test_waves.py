@@ -12,7 +12,7 @@ from sphsim.neighbours import Grid, bin_particles
 from sphsim.particles import FLUID
 from sphsim.scene import build_scene
 from sphsim import theory
-from sphsim.wavemaker import design, madsen_second_order
+from sphsim.wavemaker import madsen_second_order
 
 DX = 0.01
 H = 1.3 * DX

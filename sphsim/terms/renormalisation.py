@@ -12,7 +12,6 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numba as nb
-import numpy as np
 
 from ..kernels import get_kernel
 from ..particles import LOST

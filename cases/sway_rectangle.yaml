@@ -1,32 +1,21 @@
 # Forced sway of a floating rectangle, B = 0.4 m, T = 0.2 m (B/T = 2, the seed paper's section),
-# at omega' = omega sqrt(B / 2g) = 1.0 (omega = 7.0 rad/s, T = 0.90 s), amplitude 0.02 m.
-# The tank is 4.4 m long and 0.8 m deep (deep water: depth > L / 2 = 0.63 m); the window for the
-# coefficients ends when the first waves reflected from the end walls return (about 5.9 s).
-# Run:  sphsim run cases/sway_rectangle.yaml && sphsim postprocess sway_rectangle.nc
+# at omega' = omega sqrt(B / 2g) = 1.0 (omega = 7.0 rad/s, T = 0.90 s), amplitude B / 20.
+# The `sway` block sizes the rest from the radiated wave length L = 2 pi g / omega^2 = 1.26 m
+# (sphsim/sway.py; `sphsim check` prints it): depth L / 2 (deep water for the reference),
+# L of free water and a damping layer of L at each end, dx = T / 10, a ramp of two periods and
+# five steady cycles. Any key written here (domain, fluid, boundaries, damping, solver.dx,
+# solver.end_time) wins over the sizing.
+# Run:    sphsim run cases/sway_rectangle.yaml && sphsim postprocess sway_rectangle.nc
+# Sweep:  sphsim sweep cases/sway_rectangle.yaml --vary sway.omega_prime=0.5:1.5:0.1
 # Reference: Frank close-fit potential flow (sphsim/potential.py, `sphsim reference`),
-#            a' = 0.145, b' = 0.859 at omega' = 1. Cost (ISPH, dx = 0.02): about a minute.
+#            a' = 0.145, b' = 0.859 at omega' = 1.
 name: sway_rectangle
 description: forced sway of a B/T = 2 rectangle at omega' = 1
-domain:
-  length: 4.4
-  height: 1.2
-  walls: [left, right, bottom]
-fluid:
-  - name: water
-    x: [0.0, 4.4]
-    y: [0.0, 0.8]
-boundaries:
-  - name: body
-    x: [2.0, 2.4]
-    y: [0.6, 1.0]
-    motion: {type: sinusoidal, axis: x, amplitude: 0.02, omega: 7.0036, ramp: 1.8}
+sway:
+  beam: 0.4
+  draft: 0.2
+  omega_prime: 1.0
 solver:
-  scheme: isph
-  dx: 0.02
-  end_time: 6.0
-probes:
-  boundary_forces: true
+  scheme: wcsph
 output:
   path: sway_rectangle.nc
-  snapshot_interval: 0.5
-  series_interval: 0.01

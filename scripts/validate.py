@@ -155,13 +155,14 @@ def waves(scheme="wcsph", dxs=("0.02", "0.01"), doc="wave_tank.md", made="`make 
 
 if __name__ == "__main__":
     if "--isph-waves" in sys.argv:
-        # the ISPH wave tank: `--isph-waves [--dx 0.005] [--end 12]` (default dx 0.01 and
+        # the ISPH wave tank: `--isph-waves [--dx 0.005] [--end 12] [--set key=value]` (default dx 0.01 and
         # 0.005, H/dx = 5 and 10, 15 s: about 15 min and an hour)
         OUT.mkdir(parents=True, exist_ok=True)
         argv = sys.argv[1:]
         dxs = [argv[i + 1] for i, a in enumerate(argv) if a == "--dx"] or ["0.01", "0.005"]
         ends = [argv[i + 1] for i, a in enumerate(argv) if a == "--end"]
         extra = [f"solver.end_time={ends[0]}"] if ends else []
+        extra += [argv[i + 1] for i, a in enumerate(argv) if a == "--set"]
         waves("isph", dxs, "wave_tank_isph.md",
               "`python scripts/validate.py " + " ".join(argv) + "`", extra)
     else:

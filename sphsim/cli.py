@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import List, Optional
+from typing import List, Optional, Tuple
 
 import typer
 
@@ -157,6 +157,116 @@ def info(result: Path = typer.Argument(..., help="result .nc file"),
         from .post.info import format_info, result_info
         i = result_info(result)
         typer.echo(json.dumps(i, indent=1) if as_json else format_info(i))
+    _guard(body)
+
+
+@app.command()
+def plot(result: Path = typer.Argument(..., help="result .nc file"),
+         what: List[str] = typer.Option(["all"], "--what",
+                                        help="snapshot, gauges, forces or all (repeatable)"),
+         field: str = typer.Option("p", help="snapshot colour: p, speed, u, v, rho or kind"),
+         time: Optional[float] = typer.Option(None, help="snapshot time [s] (default: last "
+                                                         "frame)"),
+         surface: bool = typer.Option(True, help="mark the free surface (arc method)"),
+         animate: bool = typer.Option(False, "--animate", help="also write an animation of "
+                                                                "the field over all frames"),
+         fmt: str = typer.Option("gif", "--format", help="animation format: gif or mp4 "
+                                                          "(needs ffmpeg)"),
+         fps: int = typer.Option(10, help="animation frames per second"),
+         xlim: Optional[Tuple[float, float]] = typer.Option(None, help="snapshot x window "
+                                                                        "[m]: XMIN XMAX"),
+         ylim: Optional[Tuple[float, float]] = typer.Option(None, help="snapshot y window "
+                                                                        "[m]: YMIN YMAX"),
+         out: Optional[Path] = typer.Option(None, "--out", help="output folder (default: "
+                                                                "<result>_plots)")):
+    """Plot a result: particles coloured by a field with the free surface, gauges against
+    theory, boundary forces against time; --animate for a GIF or MP4. Headless PNG files.
+
+    Example: sphsim plot dam_break.nc --field speed --time 0.5 --animate
+    """
+    def body():
+        from .post.plots import plot_result
+        from .post.result import open_result
+        bad = set(what) - {"all", "snapshot", "gauges", "forces"}
+        if bad:
+            raise CaseError(f"--what {sorted(bad)[0]!r}: one of snapshot, gauges, forces, all")
+        if fmt not in ("gif", "mp4"):
+            raise CaseError(f"--format {fmt!r}: gif or mp4")
+        res = open_result(result)
+        try:
+            folder = out or Path(str(result).removesuffix(".nc") + "_plots")
+            for f in plot_result(res, folder, what, field, time, surface, animate, fmt, fps,
+                                 xlim, ylim):
+                typer.echo(f"wrote {f}")
+        finally:
+            res.close()
+    _guard(body)
+
+
+@app.command()
+def export(result: Path = typer.Argument(..., help="result .nc file"),
+           vtk: bool = typer.Option(True, "--vtk", help="VTU files per frame plus a PVD "
+                                                       "collection (ParaView)"),
+           every: int = typer.Option(1, help="export every n-th frame"),
+           time: Optional[float] = typer.Option(None, help="export only the frame nearest "
+                                                           "this time [s]"),
+           out: Optional[Path] = typer.Option(None, "--out", help="output folder (default: "
+                                                                "<result>_vtk)")):
+    """Export frames for ParaView: one VTU per frame (points with velocity, pressure, density,
+    kind, tag, id) and a PVD file with the frame times; open the .pvd in ParaView.
+
+    Example: sphsim export dam_break.nc --vtk --every 2
+    """
+    def body():
+        from .post.export import export_vtk, frames_for
+        from .post.result import open_result
+        res = open_result(result)
+        try:
+            folder = out or Path(str(result).removesuffix(".nc") + "_vtk")
+            files = export_vtk(res, folder, frames_for(res, every, time))
+            typer.echo(f"wrote {len(files) - 1} VTU files to {folder}; open {files[-1]} "
+                       "in ParaView")
+        finally:
+            res.close()
+    _guard(body)
+
+
+@app.command()
+def sweep(case: Path = typer.Argument(..., help="case YAML file"),
+          vary: List[str] = typer.Option([], "--vary", help="KEY=start:stop:step or KEY=a,b,c "
+                                                            "(repeatable: the grid of all)"),
+          set_: List[str] = typer.Option([], "--set", help=SET_HELP),
+          out: Path = typer.Option(Path("sweep"), "--out", help="folder for the results and "
+                                                               "the table"),
+          workers: Optional[int] = typer.Option(None, help="local processes (default: one per "
+                                                           "core)"),
+          scheduler: Optional[str] = typer.Option(None, help="dask.distributed scheduler "
+                                                             "address, instead of local "
+                                                             "processes"),
+          retries: int = typer.Option(1, help="times a failed point is tried again")):
+    """Run a case over a grid of key values in parallel; one table (sweep.csv, sweep.nc) and,
+    for sway, a22' and b22' against omega' beside the potential-flow curve (sweep_sway.png).
+    Points already finished in --out are not run again.
+
+    Example: sphsim sweep cases/sway_rectangle.yaml --vary sway.omega_prime=0.5:1.5:0.1
+    """
+    def body():
+        from .sweep import parse_vary, run_sweep
+        if retries < 0 or (workers is not None and workers < 1):
+            raise CaseError("--retries must be >= 0 and --workers >= 1")
+        varies = parse_vary(vary)
+
+        def report(name, row):
+            extra = f" ({row['message']})" if row.get("message") else ""
+            typer.echo(f"{name}: {row.get('status')}{extra}")
+        s = run_sweep(case, varies, set_, out, workers, scheduler, retries, report)
+        failed = [r["point"] for r in s["rows"] if r.get("status") != "finished"]
+        for f in s["files"]:
+            typer.echo(f"wrote {f}")
+        if failed:
+            typer.echo(f"{len(failed)} of {len(s['rows'])} points failed: {', '.join(failed)}",
+                       err=True)
+            raise typer.Exit(1)
     _guard(body)
 
 

@@ -170,9 +170,13 @@ class ISPH(_Model):
     rtol: Annotated[Float, Field(gt=0, lt=1)] = _f(1e-6, "", "CG relative residual tolerance")
     max_iterations: Annotated[Int, Field(ge=1, le=100000)] = _f(
         500, "", "CG iterations before the solve counts as failed")
+    rebuild: Literal["cost", "iterations"] = _f(
+        "iterations", "", "when to rebuild the AMG hierarchy: cost (once the time spent on the "
+                    "iterations above the count right after the last rebuild exceeds that "
+                    "rebuild's set-up time) or iterations (past rebuild_factor times that count)")
     rebuild_factor: Annotated[Float, Field(ge=1)] = _f(
-        1.3, "", "rebuild the AMG hierarchy when the iterations exceed this factor times the "
-                 "count right after the last rebuild")
+        1.3, "", "with rebuild: iterations, rebuild the AMG hierarchy when the iterations exceed "
+                 "this factor times the count right after the last rebuild")
     rebuild_every: Annotated[Int, Field(ge=1)] = _f(
         50, "steps", "rebuild the AMG hierarchy at least this often")
     free_surface: Literal["arc", "divergence", "density"] = _f(
@@ -243,12 +247,16 @@ class Wavemaker(_Model):
 
 
 class Damping(_Model):
-    """Sponge layer at the downstream end (DualSPHysics' quadratic profile)."""
+    """Sponge layer at the downstream end, and optionally a mirror one at the upstream end
+    (DualSPHysics' quadratic profile)."""
 
     x0: Optional[Float] = _f(None, "m", "start of the layer (default: one wave length before "
                                         "the end of the tank)")
     length: Optional[Pos] = _f(None, "m", "length of the layer (default: to the end of the tank)")
     r_max: Pos = _f(10.0, "1/s", "relaxation rate at the end of the layer")
+    ends: list[Literal["left", "right"]] = _f(
+        ["right"], "", "tank ends with a layer; the left one mirrors the right one (same "
+                       "length from x = 0), for bodies radiating waves both ways")
 
 
 class Probes(_Model):
@@ -277,6 +285,31 @@ class Reference(_Model):
     column_height: Pos | None = _f(None, "m", "dam-break column height (2a for n^2 = 2)")
 
 
+class Sway(_Model):
+    """Forced sway of a floating section, sized from its frequency (sphsim/sway.py): the tank
+    (deep enough for the deep-water reference, damping layers at both ends), the body, dx and
+    the run length follow from beam, draft and omega'. Any of those keys given in the case
+    itself wins over the sizing."""
+
+    section: Literal["rectangle"] = _f("rectangle", "", "shape of the section")
+    beam: Pos = _f(..., "m", "beam B")
+    draft: Pos = _f(..., "m", "draft T")
+    omega_prime: Pos = _f(..., "", "omega sqrt(B / 2 g)")
+    amplitude: Pos | None = _f(None, "m", "sway amplitude A (default B / 20)")
+    ramp_periods: NonNeg = _f(2.0, "periods", "smooth start-up of the motion")
+    cycles: Annotated[Float, Field(ge=1)] = _f(
+        5.0, "periods", "steady cycles simulated after the ramp and one settling period")
+    depth_factor: Annotated[Float, Field(gt=0, le=5)] = _f(
+        0.5, "wave lengths", "water depth (at least 3 T): 0.5 L gives tanh(kd) = 0.996, deep "
+                             "water for the reference")
+    side_factor: Annotated[Float, Field(gt=0, le=10)] = _f(
+        1.0, "wave lengths", "free water between the body and each damping layer (at least B)")
+    damping_factor: Annotated[Float, Field(gt=0, le=10)] = _f(
+        1.0, "wave lengths", "length of each damping layer")
+    draft_cells: Annotated[Float, Field(ge=2, le=1000)] = _f(
+        10.0, "", "proposed dx = T / draft_cells (when solver.dx is not given)")
+
+
 class Case(_Model):
     """A complete sphsim case."""
 
@@ -288,10 +321,12 @@ class Case(_Model):
     physics: Physics = Field(default_factory=Physics)
     solver: Solver
     wavemaker: Optional[Wavemaker] = Field(None, description="piston wavemaker")
-    damping: Optional[Damping] = Field(None, description="damping layer at the downstream end")
+    damping: Optional[Damping] = Field(None, description="damping layers at the tank ends")
     probes: Probes = Field(default_factory=Probes)
     output: Output = Field(default_factory=Output)
     reference: Reference = Field(default_factory=Reference)
+    sway: Optional[Sway] = Field(None, description="forced-sway set-up that sizes the tank, "
+                                                   "body and run from omega' (optional)")
 
     # derived quantities, one place each
     @property
@@ -592,6 +627,9 @@ def case_from_dict(data: Any, *, source: str = "<case>", lines: dict | None = No
                         source=source, line=1)
     _check_structure(data, source=source, lines=lines)
     try:
+        if isinstance(data.get("sway"), dict):
+            from .sway import expand_sway
+            data = expand_sway(data)
         case = Case.model_validate(data)
     except ValidationError as e:
         errs = e.errors()

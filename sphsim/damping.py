@@ -1,4 +1,4 @@
-"""Damping layer (sponge) at the downstream end of a wave tank.
+"""Damping layers (sponges) at the ends of a wave tank.
 
 Fluid velocities in [x0, x0 + L] are relaxed toward zero after every step with the quadratic
 profile DualSPHysics uses (Altomare et al. 2017):
@@ -13,6 +13,12 @@ from __future__ import annotations
 import numba as nb
 
 from .particles import FLUID
+
+
+def apply_layers(layers, x, u, v, u1, v1, kind, dt):
+    """Every layer of Scene.damping, (x0, length, r_max, direction) each."""
+    for x0, length, r_max, direction in layers:
+        apply_damping(x, u, v, u1, v1, kind, x0, length, r_max, dt, direction)
 
 
 @nb.njit(cache=True)

@@ -107,9 +107,13 @@ def estimate(case) -> Estimate:
         wm = scene.wavemaker
         notes.append(wm.describe())
         notes.append(f"H/dx = {wm.H / case.solver.dx:.3g}, group speed {wm.cg:.4g} m/s")
-    if scene.damping is not None:
-        x0, length, r = scene.damping
-        notes.append(f"damping layer: x from {x0:.4g} m over {length:.4g} m, r_max = {r:g} 1/s")
+    if case.sway is not None:
+        from .sway import describe
+        notes.append(describe(case.sway, case.g, so.dx))
+    for x0, length, r, direction in scene.damping or ():
+        x1 = x0 + direction * length
+        notes.append(f"damping layer: x from {min(x0, x1):.4g} to {max(x0, x1):.4g} m, "
+                     f"r_max = {r:g} 1/s")
     # the pair loops' cost grows with the neighbour count, (h / dx)^2
     base = ISPH_PARTICLE_STEPS_PER_SECOND if so.scheme == "isph" else PARTICLE_STEPS_PER_SECOND
     rate = base * (1.3 / so.h_factor) ** 2

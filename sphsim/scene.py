@@ -27,7 +27,7 @@ class Scene:
     motions: dict  # tag index -> motion.Kinematics, for boundaries that move
     solid_boxes: list  # (x0, x1, y0, y1) of solids fluid may not enter, tank walls included
     wavemaker: object = None  # wavemaker.PistonDesign
-    damping: tuple | None = None  # (x0, length, r_max) of the sponge layer
+    damping: tuple | None = None  # layers (x0, length, r_max, direction), see damping_layers
 
 
 def _lattice(x0, x1, y0, y1, dx):
@@ -88,6 +88,22 @@ def resolve_damping(case: Case, wm) -> tuple | None:
             length = 0.25 * L
     x0 = d.x0 if d.x0 is not None else L - length
     return (x0, length, d.r_max)
+
+
+def damping_layers(case: Case, wm) -> tuple | None:
+    """Every sponge layer as (x0, length, r_max, direction): the downstream one of
+    resolve_damping (direction +1) and, when damping.ends has 'left', its mirror from x = 0
+    (direction -1)."""
+    d = resolve_damping(case, wm)
+    if d is None:
+        return None
+    x0, length, r_max = d
+    layers = []
+    if "right" in case.damping.ends:
+        layers.append((x0, length, r_max, 1.0))
+    if "left" in case.damping.ends:
+        layers.append((case.domain.length - x0, length, r_max, -1.0))
+    return tuple(layers) or None
 
 
 def build_scene(case: Case) -> Scene:
@@ -159,4 +175,4 @@ def build_scene(case: Case) -> Scene:
         solids.append((-np.inf, np.inf, -np.inf, 0.0))
     solids += [(b.x[0], b.x[1], b.y[0], b.y[1]) for b in case.boundaries
                if b.motion.type == "fixed"]
-    return Scene(parts, grid, motions, solids, wm, resolve_damping(case, wm))
+    return Scene(parts, grid, motions, solids, wm, damping_layers(case, wm))

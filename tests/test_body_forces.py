@@ -40,20 +40,43 @@ def test_body_at_rest_feels_its_buoyancy(tmp_path):
 
 
 def test_coarse_sway_run_gives_coefficients_beside_the_reference(tmp_path):
-    """cases/sway_rectangle.yaml cut to 2 cycles in the window: the pipeline from the forced
-    motion to a', b' and the potential-flow values. At this dx (A = 1 dx, T = 10 dx) only the
-    damping's sign and order are checked: ISPH gave b' = 1.11 against 0.859 and a' = -0.21
-    against 0.145 at the case's full 6 s (issue 5, open)."""
+    """cases/sway_rectangle.yaml (WCSPH) at dx = 0.04 (T = 5 dx, A = dx / 2), cut to 2 cycles
+    in the window: the pipeline from the forced motion to a', b' and the potential-flow values,
+    and a force in phase with theory. Measured: a' = 0.131 (potential 0.145), b' = 0.824
+    (0.859); at dx = 0.02 and 5 cycles a' = 0.163, b' = 0.791."""
     from sphsim.config import load_case
     from sphsim.post.run import postprocess
     from tests.conftest import CASES
     out = tmp_path / "sw.nc"
-    case = load_case(CASES / "sway_rectangle.yaml", [f"output.path={out}",
+    case = load_case(CASES / "sway_rectangle.yaml", [f"output.path={out}", "solver.dx=0.04",
                                                      "solver.end_time=4.6"])
+    assert case.solver.scheme == "wcsph"
     assert Simulation(case).run().status == "finished"
     s = postprocess(out, tmp_path / "post")["sway"][0]
     assert s["omega_prime"] == pytest.approx(1.0, rel=1e-4)
     assert s["cycles"] == 2 and s["window"][1] < 4.65  # the run ends at the first step past 4.6 s
     assert s["a_prime_potential"] == pytest.approx(0.1448, abs=2e-3)
     assert s["b_prime_potential"] == pytest.approx(0.8593, abs=2e-3)
-    assert 0.5 * s["b_prime_potential"] < s["b_prime"] < 2.0 * s["b_prime_potential"]
+    assert s["b_prime"] == pytest.approx(s["b_prime_potential"], rel=0.15)
+    assert s["a_prime"] == pytest.approx(s["a_prime_potential"], abs=0.05)
+
+
+@pytest.mark.parametrize("scheme", ["wcsph", "isph"])
+def test_wall_loads_stay_with_their_walls_as_particles_move(tmp_path, scheme):
+    # the dam-break front has not reached the right wall by t = 0.3 s (x < 2.2 m): no fluid
+    # particle is within the kernel support of that wall, so its load must be exactly zero;
+    # a load computed before the particles are re-sorted by cell and summed after it would
+    # put other walls' loads there
+    from tests.conftest import CASES
+    from sphsim.config import load_case
+    case = load_case(CASES / "dam_break.yaml", [f"output.path={tmp_path / 'db.nc'}",
+                                                "solver.dx=0.04", "solver.end_time=0.3",
+                                                f"solver.scheme={scheme}"])
+    Simulation(case).run()
+    r = open_result(tmp_path / "db.nc")
+    ser = r.series
+    assert float(ser["front_x"].values.max()) < 3.0
+    for k in ("force_pressure_x_right", "force_pressure_y_right", "force_viscous_x_right"):
+        assert np.all(ser[k].values == 0.0), k
+    assert float(np.mean(ser["force_pressure_x_left"].values)) < 0.0
+    r.close()

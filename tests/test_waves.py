@@ -110,7 +110,8 @@ def test_piston_stroke_and_motion_against_formula():
     assert "piston" in sc.particles.tags
     fluid = sc.particles.kind == FLUID
     assert sc.particles.x[fluid].min() > wm.x
-    x0, length, r = sc.damping
+    ((x0, length, r, direction),) = sc.damping
+    assert direction == 1.0
     assert length == pytest.approx(wm.wavelength) and x0 + length == pytest.approx(6.0)
 
 

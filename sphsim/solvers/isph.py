@@ -50,7 +50,7 @@ import time
 
 import numpy as np
 
-from ..damping import apply_damping
+from ..damping import apply_layers
 from ..health import Diagnosis
 from ..particles import BOUNDARY, FLUID
 from ..terms.boundary_force import make_boundary_forces_renormalised
@@ -149,7 +149,10 @@ class ISPH:
         self.motions = motions if motions else None
 
     def rebin(self, parts):
-        self.cell, self.cell_start, lost = rebin(parts, self.grid)
+        """Sort by cell; the wall loads of the step just taken (computed before the particles
+        moved) are sorted with the particles, so the probes sum them over the right tags."""
+        self.cell, self.cell_start, lost = rebin(parts, self.grid,
+                                                 self.boundary_force if self.forces else None)
         return lost
 
     def prepare(self, state):
@@ -308,8 +311,7 @@ class ISPH:
         t0 = self._tick("correct", t0)
 
         if self.damping is not None:
-            x0, length, r_max = self.damping
-            apply_damping(x, u, v, parts.u1, parts.v1, kind, x0, length, r_max, dt, 1.0)
+            apply_layers(self.damping, x, u, v, parts.u1, parts.v1, kind, dt)
         if self.motions:
             self.motions.apply(parts, state.t + dt)
         state.t += dt

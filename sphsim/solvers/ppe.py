@@ -245,10 +245,13 @@ class SolveFailed(RuntimeError):
 
 class PressureSolver:
     """CG on the pressure system, preconditioned by a pyamg hierarchy that is kept from step to
-    step (the system changes slowly and its numbering is fixed) and rebuilt when the iteration
-    count grows past `rebuild_factor` times the count right after the last rebuild (and by more
-    than 4, so that counts of 6 to 8 do not rebuild every step), or every `rebuild_every`
-    solves. Warm start from the previous pressure. When CG fails with a fresh
+    step (the system changes slowly and its numbering is fixed) and rebuilt, with
+    `rebuild: cost` (default), once the time spent on iterations beyond the count right after
+    the last rebuild adds up to that rebuild's set-up time (the break-even rule of renting
+    against buying).
+    With `rebuild: iterations` it is rebuilt when the count grows past `rebuild_factor` times
+    the count after the last rebuild (and by more than 4). Either way at least every
+    `rebuild_every` solves. Warm start from the previous pressure. When CG fails with a fresh
     hierarchy, Jacobi-preconditioned CG is tried with four times the iterations (AMG
     hierarchies are fragile when the free surface fragments); when that fails too,
     `SolveFailed` says what happened.
@@ -262,11 +265,14 @@ class PressureSolver:
         self.kind = opts.amg
         self.rtol = opts.rtol
         self.maxiter = opts.max_iterations
+        self.policy = opts.rebuild
         self.factor = opts.rebuild_factor
         self.every = opts.rebuild_every
         self.M = None
         self.base = None
         self.age = 0
+        self.last_setup = 0.0
+        self.excess = 0.0
         self.stats = {"iterations": 0, "residual": 0.0, "setup_time": 0.0, "solve_time": 0.0,
                       "rebuilds": 0, "fallbacks": 0, "total_iterations": 0, "solves": 0}
 
@@ -283,9 +289,10 @@ class PressureSolver:
             M = ml.aspreconditioner(cycle="V")
         else:
             M = _jacobi(A)
-        self.stats["setup_time"] += time.perf_counter() - t0
+        self.last_setup = time.perf_counter() - t0
+        self.stats["setup_time"] += self.last_setup
         self.stats["rebuilds"] += 1
-        self.M, self.base, self.age = M, None, 0
+        self.M, self.base, self.age, self.excess = M, None, 0, 0.0
 
     def _cg(self, A, b, x0, M, maxiter):
         import time
@@ -299,7 +306,8 @@ class PressureSolver:
         t0 = time.perf_counter()
         x, info = spla.cg(A, b, x0=x0, rtol=self.rtol, atol=0.0, maxiter=maxiter, M=M,
                           callback=count)
-        self.stats["solve_time"] += time.perf_counter() - t0
+        self.last_solve = time.perf_counter() - t0
+        self.stats["solve_time"] += self.last_solve
         return x, info, its[0]
 
     def solve(self, A, b, x0):
@@ -330,8 +338,12 @@ class PressureSolver:
         if self.M is not None:
             if fresh or self.base is None:
                 self.base = max(its, 1)
+            elif self.policy == "cost":
+                self.excess += max(its - self.base, 0) * self.last_solve / max(its, 1)
+                if self.excess > self.last_setup:
+                    self.M = None
             elif its > max(self.factor * self.base, self.base + 4):
-                self.M = None  # rebuild before the next solve
+                self.M = None
             self.age += 1
         return x
 

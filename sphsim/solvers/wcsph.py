@@ -23,7 +23,7 @@ import time
 import numba as nb
 import numpy as np
 
-from ..damping import apply_damping
+from ..damping import apply_layers
 from ..kernels import get_kernel
 from ..neighbours import bin_particles
 from ..particles import BOUNDARY, FLUID, LOST
@@ -119,13 +119,19 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
     return rates
 
 
-def rebin(parts, g):
-    """Sort the particles by cell of grid g; those that left it become LOST.
+def rebin(parts, g, carry: dict | None = None):
+    """Sort the particles by cell of grid g; those that left it become LOST. Arrays in `carry`
+    that are aligned with the particles (per-particle results of the step just taken) are
+    permuted with them, in place of the dict's values.
     Returns (cell, cell_start, ids of the particles lost now)."""
     active = parts.kind != LOST
     perm, cs, cell, outside = bin_particles(parts.x, parts.y, active, g.xmin, g.ymin, g.size,
                                             g.nx, g.ny)
     parts.reorder(perm)
+    if carry:
+        for k, a in carry.items():
+            if a.size == perm.size:
+                carry[k] = a[perm]
     newly = np.flatnonzero(outside)
     if newly.size:
         parts.kind[newly] = LOST
@@ -256,9 +262,8 @@ class WCSPH:
                        parts.rho1, parts.ax, parts.ay, parts.drho, parts.kind, dt,
                        state.step % EULER_EVERY == 0)
         if self.damping is not None:
-            x0, length, r_max = self.damping
-            apply_damping(parts.x, parts.u, parts.v, parts.u1, parts.v1, parts.kind, x0, length,
-                          r_max, dt, 1.0)
+            apply_layers(self.damping, parts.x, parts.u, parts.v, parts.u1, parts.v1, parts.kind,
+                         dt)
         if self.motions:
             self.motions.apply(parts, state.t + dt)
         state.t += dt

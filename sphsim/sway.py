@@ -1,0 +1,117 @@
+"""Tank sizing for forced sway (issue 5): from beam B, draft T and omega' = omega sqrt(B / 2g),
+the tank, body, damping layers, dx and run length a sway case needs, so that each frequency of
+a sweep pays only for what it needs (long waves need a long, deep tank; short ones do not).
+
+Deep-water radiated waves have length L = 2 pi g / omega^2 and group speed c_g = g / (2 omega).
+- depth d = max(depth_factor L, 3 T): at d = L / 2, tanh(k d) = 0.996, so the deep-water
+  potential-flow reference (sphsim/potential.py) holds;
+- each side: free water max(side_factor L, B) between the body and a damping layer of
+  damping_factor L at each end (damping.ends = [left, right]);
+- the body: the rectangle B x (T + freeboard T) centred in the tank, floating at draft T,
+  moved by x(t) = A sin(omega t) with a ramp of ramp_periods periods, A = B / 20 by default;
+- dx = T / draft_cells (10 by default), end time = ramp + (1 + cycles) periods;
+- the window of postprocess (sphsim/post/coefficients.py) starts one period after the ramp and
+  ends when waves reflected from the end walls could be back, 2 (side + layer) / c_g, which
+  this sizing puts after the end of the run.
+Keys the case gives itself (domain, fluid, boundaries, damping, solver.dx, solver.end_time)
+are kept as given.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+
+
+def sizing(sw, g: float = 9.81, dx: float | None = None) -> dict:
+    """Derived sizes of a Sway block (config.Sway) in SI units. Depth, sides and layers are
+    whole multiples of dx, so that the body's faces lie on the fluid lattice's lines: a body
+    bottom between two lattice rows leaves a gap of up to 1.5 dx under it, and the body then
+    feels 20-30% less than its buoyancy (measured at dx = T / 10)."""
+    omega = sw.omega_prime * math.sqrt(2.0 * g / sw.beam)
+    period = 2.0 * math.pi / omega
+    L = 2.0 * math.pi * g / omega**2
+    dx = dx or sw.draft / sw.draft_cells
+
+    def snap(v):
+        return max(1, round(v / dx)) * dx
+
+    depth = snap(max(sw.depth_factor * L, 3.0 * sw.draft))
+    side = snap(max(sw.side_factor * L, sw.beam))
+    layer = snap(sw.damping_factor * L)
+    length = 2.0 * (side + layer) + sw.beam
+    freeboard = sw.draft
+    amplitude = sw.amplitude if sw.amplitude is not None else sw.beam / 20.0
+    ramp = sw.ramp_periods * period
+    return {"omega": omega, "period": period, "wavelength": L, "group_speed": g / (2 * omega),
+            "depth": depth, "kd": 2 * math.pi * depth / L, "side": side, "layer": layer,
+            "length": length, "height": depth + freeboard + 2.0 * sw.draft,
+            "body_x": (0.5 * (length - sw.beam), 0.5 * (length + sw.beam)),
+            "body_y": (depth - sw.draft, depth + freeboard), "amplitude": amplitude,
+            "ramp": ramp, "end_time": ramp + (1.0 + sw.cycles) * period,
+            "dx": dx}
+
+
+def _gravity(data) -> float:
+    try:
+        gx, gy = data.get("physics", {}).get("gravity", (0.0, -9.81))
+        return math.hypot(float(gx), float(gy)) or 9.81
+    except (TypeError, ValueError, AttributeError):
+        return 9.81
+
+
+def _given_dx(data) -> float | None:
+    try:
+        dx = float(data.get("solver", {}).get("dx"))
+        return dx if dx > 0 and math.isfinite(dx) else None
+    except (TypeError, ValueError, AttributeError):
+        return None
+
+
+def expand_sway(data: dict) -> dict:
+    """The raw case mapping with the sizes of its `sway` block filled in where the case is
+    silent. Raises pydantic's ValidationError (located under `sway`) for a bad block."""
+    from pydantic import BaseModel, ConfigDict
+
+    from .config import Sway
+
+    class _Only(BaseModel):
+        model_config = ConfigDict(extra="ignore")
+        sway: Sway
+
+    sw = _Only.model_validate({"sway": data["sway"]}).sway
+    s = sizing(sw, _gravity(data), _given_dx(data))
+    out = copy.deepcopy(data)
+    out.setdefault("name", f"sway_{sw.section}_w{sw.omega_prime:g}")
+    out.setdefault("domain", {"length": s["length"], "height": s["height"],
+                              "walls": ["left", "right", "bottom"]})
+    out.setdefault("fluid", [{"name": "water", "x": [0.0, s["length"]],
+                              "y": [0.0, s["depth"]]}])
+    out.setdefault("boundaries", [{
+        "name": "body", "x": list(s["body_x"]), "y": list(s["body_y"]),
+        "motion": {"type": "sinusoidal", "axis": "x", "amplitude": s["amplitude"],
+                   "omega": s["omega"], "ramp": s["ramp"]}}])
+    out.setdefault("damping", {"length": s["layer"], "ends": ["left", "right"]})
+    solver = out.setdefault("solver", {})
+    if isinstance(solver, dict):
+        solver.setdefault("dx", s["dx"])
+        solver.setdefault("end_time", s["end_time"])
+    probes = out.setdefault("probes", {})
+    if isinstance(probes, dict):
+        probes.setdefault("boundary_forces", True)
+    output = out.setdefault("output", {})
+    if isinstance(output, dict):
+        output.setdefault("series_interval", s["period"] / 100.0)
+        output.setdefault("snapshot_interval", s["period"] / 2.0)
+    return out
+
+
+def describe(sw, g: float = 9.81, dx: float | None = None) -> str:
+    """One line for `sphsim check`."""
+    s = sizing(sw, g, dx)
+    return (f"sway sizing: omega' = {sw.omega_prime:g} -> omega = {s['omega']:.4g} rad/s, "
+            f"T = {s['period']:.4g} s, L = {s['wavelength']:.4g} m; depth {s['depth']:.4g} m "
+            f"(kd = {s['kd']:.3g}), tank {s['length']:.4g} m = 2 x ({s['side']:.4g} m water + "
+            f"{s['layer']:.4g} m damping) + B (depth, sides, layers in whole dx), dx "
+            f"{s['dx']:.4g} m (proposed: T / {sw.draft_cells:g}), end time "
+            f"{s['end_time']:.4g} s")

@@ -1,0 +1,148 @@
+"""Sweeps (parallel runs over key values, one table) and the sway sizing that lets each
+frequency pay only for the tank it needs."""
+
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+from typer.testing import CliRunner
+
+from sphsim.cli import app
+from sphsim.config import case_from_text, case_to_yaml, load_case
+from sphsim.damping import apply_layers
+from sphsim.errors import CaseError
+from sphsim.particles import FLUID
+from sphsim.scene import build_scene
+from sphsim.sway import sizing
+from sphsim.sweep import grid, parse_vary, point_name, run_sweep
+from tests.conftest import CASES
+
+runner = CliRunner()
+SWAY = "sway:\n  beam: 0.4\n  draft: 0.2\n  omega_prime: 1.0\nsolver:\n  scheme: isph\n"
+
+
+def test_vary_parsing_and_grid():
+    v = parse_vary(["sway.omega_prime=0.5:1.5:0.25", "solver.scheme=wcsph,isph"])
+    assert v[0][1] == [0.5, 0.75, 1.0, 1.25, 1.5]
+    assert v[1][1] == ["wcsph", "isph"]
+    pts = grid(v)
+    assert len(pts) == 10 and pts[0] == {"sway.omega_prime": 0.5, "solver.scheme": "wcsph"}
+    assert point_name(pts[-1]) == "sway.omega_prime=1.5,solver.scheme=isph"
+    for bad in (["x"], ["a=1:0:1"], ["a=1:2:0"], ["a="], []):
+        with pytest.raises(CaseError):
+            parse_vary(bad)
+
+
+def test_sway_sizing_follows_the_wave_length():
+    case = case_from_text(SWAY)
+    s = sizing(case.sway, case.g)
+    omega = math.sqrt(2 * 9.81 / 0.4)
+    assert s["omega"] == pytest.approx(omega)
+    L = 2 * math.pi * 9.81 / omega**2
+    assert s["wavelength"] == pytest.approx(L)
+    dx = 0.02  # T / 10
+    depth = case.fluid[0].y[1]
+    assert abs(depth - L / 2) <= dx / 2 and abs(depth / dx - round(depth / dx)) < 1e-9
+    assert s["kd"] == pytest.approx(math.pi, abs=2 * math.pi * dx / L)  # tanh(kd) = 0.996
+    assert abs(case.domain.length - (4 * L + 0.4)) <= 2 * dx
+    body = case.boundaries[0]
+    for edge in (*body.x, *body.y):  # the body's faces on the lattice lines
+        assert abs(edge / dx - round(edge / dx)) < 1e-9
+    assert body.x[1] - body.x[0] == pytest.approx(0.4)
+    assert case.fluid[0].y[1] - body.y[0] == pytest.approx(0.2)
+    assert body.motion.omega == pytest.approx(omega) and body.motion.amplitude == 0.02
+    assert case.solver.dx == pytest.approx(0.02)
+    assert case.damping.ends == ["left", "right"]
+    assert abs(case.damping.length - L) <= dx / 2
+    # a lower frequency needs a longer and deeper tank: L grows as 1 / omega^2
+    low = case_from_text(SWAY.replace("omega_prime: 1.0", "omega_prime: 0.5"))
+    assert abs(low.domain.length - (4 * 4 * L + 0.4)) <= 2 * dx
+    assert abs(low.fluid[0].y[1] - 4 * L / 2) <= dx / 2
+    # what the case gives itself wins
+    given = case_from_text(SWAY + "  dx: 0.01\n  end_time: 3.0\n")
+    assert given.solver.dx == 0.01 and given.solver.end_time == 3.0
+
+
+def test_bad_sway_block_names_the_key_and_line():
+    with pytest.raises(CaseError) as e:
+        case_from_text(SWAY.replace("beam: 0.4", "beam: -0.4"), source="s.yaml")
+    msg = e.value.format()
+    assert "sway.beam" in msg and "s.yaml:2" in msg
+    with pytest.raises(CaseError) as e:
+        case_from_text(SWAY.replace("omega_prime: 1.0", "omega_prime: 1.0\n  colour: red"),
+                       source="s.yaml")
+    assert "sway.colour" in e.value.format() and "s.yaml:5" in e.value.format()
+
+
+def test_damping_layers_at_both_ends_relax_only_inside():
+    case = case_from_text(SWAY)
+    layers = build_scene(case).damping
+    L = case.domain.length
+    lay = case.damping.length
+    assert len(layers) == 2
+    x = np.array([0.01, 0.5 * lay, L / 2, L - 0.5 * lay, L - 0.01])
+    u = np.ones(5)
+    v = np.ones(5)
+    u1, v1 = u.copy(), v.copy()
+    apply_layers(layers, x, u, v, u1, v1, np.full(5, FLUID, np.int8), 0.01)
+    assert u[2] == 1.0 and v[2] == 1.0
+    assert u[0] == pytest.approx(u[4]) and u[1] == pytest.approx(u[3])  # mirror images
+    assert u[0] < u[1] < 1.0
+    assert u[0] == pytest.approx(1 - 0.01 * case.damping.r_max * ((lay - 0.01) / lay) ** 2)
+
+
+def _tiny(tmp_path, workers=2, scheduler=None, values="1,10"):
+    return run_sweep(CASES / "dam_break.yaml",
+                     parse_vary([f"physics.sound_speed_factor={values}"]),
+                     ["solver.dx=0.04", "solver.end_time=0.15", "output.snapshot_interval=0.05"],
+                     tmp_path / "sw", workers=workers, scheduler=scheduler, retries=1)
+
+
+def test_local_sweep_keeps_going_past_a_failed_point_and_skips_done_ones(tmp_path):
+    # c0 = sqrt(g H) is far too slow for the column: that point blows up (twice: one retry)
+    s = _tiny(tmp_path)
+    rows = {r["physics.sound_speed_factor"]: r for r in s["rows"]}
+    assert rows[1.0]["status"] == "failed" and rows[1.0]["attempts"] == 2
+    assert "density" in rows[1.0]["message"] or "compress" in rows[1.0]["message"]
+    ok = rows[10.0]
+    assert ok["status"] == "finished" and ok["t_end"] >= 0.15 and ok["steps"] > 10
+    assert ok["front_max_error"] >= 0.0 and ok["particles"] > 25 * 50  # fluid and walls
+    lines = (tmp_path / "sw" / "sweep.csv").read_text().splitlines()
+    assert lines[0].startswith("point,physics.sound_speed_factor,status") and len(lines) == 3
+    ds = xr.open_dataset(tmp_path / "sw" / "sweep.nc")
+    assert ds.sizes["point"] == 2 and float(ds["steps"].values[1]) == ok["steps"]
+    ds.close()
+    done = tmp_path / "sw" / "physics.sound_speed_factor=10.nc"
+    stamp = done.stat().st_mtime_ns
+    again = _tiny(tmp_path, workers=1)
+    rows2 = {r["physics.sound_speed_factor"]: r for r in again["rows"]}
+    assert rows2[10.0]["skipped"] is True and rows2[10.0]["steps"] == ok["steps"]
+    assert done.stat().st_mtime_ns == stamp
+    assert rows2[1.0]["status"] == "failed" and rows2[1.0]["attempts"] == 2
+
+
+def test_sweep_on_a_dask_cluster(tmp_path):
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster:
+        s = _tiny(tmp_path, scheduler=cluster.scheduler_address, values="10")
+    (row,) = s["rows"]
+    assert row["status"] == "finished" and row["steps"] > 10
+
+
+def test_cli_sweep_exit_code_and_bad_point(tmp_path):
+    r = runner.invoke(app, ["sweep", str(CASES / "dam_break.yaml"), "--vary",
+                            "solver.dx=0.04,-0.01", "--out", str(tmp_path)])
+    assert r.exit_code == 2 and "sweep point solver.dx=-0.01" in r.output
+    assert "Traceback" not in r.output
+    r = runner.invoke(app, ["sweep", str(CASES / "dam_break.yaml"), "--out", str(tmp_path)])
+    assert r.exit_code == 2 and "--vary" in r.output
+
+
+def test_loaded_sway_case_round_trips():
+    case = load_case(CASES / "sway_rectangle.yaml")
+    assert case.sway is not None and case.probes.boundary_forces
+    again = case_from_text(case_to_yaml(case))
+    assert again.model_dump() == case.model_dump()

@@ -160,6 +160,17 @@ def info(result: Path = typer.Argument(..., help="result .nc file"),
     _guard(body)
 
 
+def _is_sweep_table(path: Path) -> bool:
+    if not path.exists():
+        return False
+    try:
+        import xarray as xr
+        with xr.open_dataset(path) as ds:
+            return ds.attrs.get("title") == "sphsim sweep"
+    except Exception:  # not NetCDF, or damaged: open_result says so
+        return False
+
+
 @app.command()
 def plot(result: Path = typer.Argument(..., help="result .nc file"),
          what: List[str] = typer.Option(["all"], "--what",
@@ -180,7 +191,8 @@ def plot(result: Path = typer.Argument(..., help="result .nc file"),
          out: Optional[Path] = typer.Option(None, "--out", help="output folder (default: "
                                                                 "<result>_plots)")):
     """Plot a result: particles coloured by a field with the free surface, gauges against
-    theory, boundary forces against time; --animate for a GIF or MP4. Headless PNG files.
+    theory, boundary forces against time; --animate for a GIF or MP4. Given a sweep table
+    (sweep.nc), the a' and b' curves against the potential-flow reference. Headless PNG files.
 
     Example: sphsim plot dam_break.nc --field speed --time 0.5 --animate
     """
@@ -192,6 +204,13 @@ def plot(result: Path = typer.Argument(..., help="result .nc file"),
             raise CaseError(f"--what {sorted(bad)[0]!r}: one of snapshot, gauges, forces, all")
         if fmt not in ("gif", "mp4"):
             raise CaseError(f"--format {fmt!r}: gif or mp4")
+        if _is_sweep_table(result):
+            from .sweep import plot_sway, read_table
+            rows, case = read_table(result)
+            folder = out or result.parent
+            folder.mkdir(parents=True, exist_ok=True)
+            typer.echo(f"wrote {plot_sway(rows, case, folder / (result.stem + '_sway.png'))}")
+            return
         res = open_result(result)
         try:
             folder = out or Path(str(result).removesuffix(".nc") + "_plots")
@@ -324,17 +343,18 @@ CASES_DIR = Path(__file__).parent.parent / "cases"
 
 
 @app.command()
-def template(name: str = typer.Argument(..., help="dam_break, hydrostatic, wave_tank or "
-                                                  "wave_tank_shallow")):
+def template(name: str = typer.Argument(..., help="dam_break, hydrostatic, wave_tank, "
+                                                  "wave_tank_shallow or sway")):
     """Print a commented starter case (one of the bundled cases) to adapt.
 
     Example: sphsim template wave_tank > my_tank.yaml
     """
     def body():
         names = sorted(p.stem for p in CASES_DIR.glob("*.yaml"))
-        if name not in names:
+        name_ = {"sway": "sway_rectangle"}.get(name, name)
+        if name_ not in names:
             raise CaseError(f"no template '{name}'; expected one of: {', '.join(names)}")
-        typer.echo((CASES_DIR / f"{name}.yaml").read_text().rstrip("\n"))
+        typer.echo((CASES_DIR / f"{name_}.yaml").read_text().rstrip("\n"))
     _guard(body)
 
 

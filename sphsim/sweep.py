@@ -243,7 +243,8 @@ def run_sweep(case_path, varies, sets=(), outdir="sweep", workers=None, schedule
         r = {"point": p["name"], **p["point"], "skipped": False, "message": ""}
         r.update(done.get(p["name"], {"status": "failed", "message": "not run"}))
         rows.append(r)
-    files = write_tables(rows, keys, outdir)
+    from .config import case_to_yaml
+    files = write_tables(rows, keys, outdir, case_to_yaml(pts[0]["case"]))
     if any("a_prime" in r for r in rows):
         files.append(plot_sway(rows, pts[0]["case"], outdir / "sweep_sway.png"))
     return {"rows": rows, "files": files}
@@ -258,7 +259,7 @@ def _columns(rows, keys):
     return cols
 
 
-def write_tables(rows, keys, outdir) -> list[Path]:
+def write_tables(rows, keys, outdir, case_yaml: str = "") -> list[Path]:
     import xarray as xr
 
     cols = _columns(rows, keys)
@@ -278,8 +279,25 @@ def write_tables(rows, keys, outdir) -> list[Path]:
         else:
             data[c] = ("point", np.array(["" if v is None else str(v) for v in vals], dtype=object))
     nc_path = Path(outdir) / "sweep.nc"
-    xr.Dataset(data, attrs={"title": "sphsim sweep", "varied": ",".join(keys)}).to_netcdf(nc_path)
+    xr.Dataset(data, attrs={"title": "sphsim sweep", "varied": ",".join(keys),
+                            "case_yaml": case_yaml}).to_netcdf(nc_path)
     return [csv_path, nc_path]
+
+
+def read_table(path) -> tuple[list[dict], object]:
+    """Rows and the (first point's) case of a sweep.nc."""
+    import xarray as xr
+
+    from .config import case_from_text
+    with xr.open_dataset(path) as ds:
+        if ds.attrs.get("title") != "sphsim sweep":
+            raise CaseError(f"{path} is not a sphsim sweep table")
+        cols = {k: ds[k].values for k in ds.data_vars}
+        case = case_from_text(ds.attrs["case_yaml"], source=f"{path}:case_yaml")
+    n = len(next(iter(cols.values()))) if cols else 0
+    rows = [{k: (float(v[i]) if v.dtype.kind == "f" else str(v[i])) for k, v in cols.items()}
+            for i in range(n)]
+    return rows, case
 
 
 def plot_sway(rows, case, path) -> Path:
@@ -300,8 +318,8 @@ def plot_sway(rows, case, path) -> Path:
     fig, ax = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
     for a, key, label in ((ax[0], "a", "a22' = a22 / (rho A0)"),
                           (ax[1], "b", "b22' = b22 / (rho A0) sqrt(B / 2g)")):
-        a.plot(w, [r[f"{key}22_prime"] for r in ref], "k-", lw=1,
-               label="potential flow (Frank close-fit)")
+        a.plot(w, [math.nan if r["irregular"] else r[f"{key}22_prime"] for r in ref], "k-",
+               lw=1, label="potential flow (Frank close-fit; gaps: irregular frequencies)")
         if ok:
             yerr = [r.get(f"{key}_prime_scatter", 0.0) for r in ok]
             a.errorbar([r["omega_prime"] for r in ok], [r[f"{key}_prime"] for r in ok],

@@ -93,5 +93,9 @@ def test_template_prints_a_case_that_loads(tmp_path):
     f = tmp_path / "mine.yaml"
     f.write_text(r.output)
     assert load_case(f).wavemaker.wave_height == 0.05
-    r = runner.invoke(app, ["template", "sway"])
+    r = runner.invoke(app, ["template", "sway"])  # the short name of sway_rectangle
+    assert r.exit_code == 0 and "sway:" in r.output
+    f.write_text(r.output)
+    assert load_case(f).sway.omega_prime == 1.0
+    r = runner.invoke(app, ["template", "heave"])
     assert r.exit_code == 2 and "expected one of" in r.output

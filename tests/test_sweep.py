@@ -146,3 +146,21 @@ def test_loaded_sway_case_round_trips():
     assert case.sway is not None and case.probes.boundary_forces
     again = case_from_text(case_to_yaml(case))
     assert again.model_dump() == case.model_dump()
+
+
+def test_sway_curves_plot_from_a_sweep_table(tmp_path):
+    from sphsim.sweep import read_table, write_tables
+    case = load_case(CASES / "sway_rectangle.yaml")
+    rows = [{"point": f"sway.omega_prime={w}", "sway.omega_prime": w, "status": "finished",
+             "omega_prime": w, "a_prime": 0.2, "b_prime": 0.8, "a_prime_scatter": 0.02,
+             "b_prime_scatter": 0.03} for w in (0.6, 1.0)]
+    rows.append({"point": "sway.omega_prime=1.4", "sway.omega_prime": 1.4, "status": "failed",
+                 "message": "blew up"})
+    write_tables(rows, ["sway.omega_prime"], tmp_path, case_to_yaml(case))
+    back, case2 = read_table(tmp_path / "sweep.nc")
+    assert [r["status"] for r in back] == ["finished", "finished", "failed"]
+    assert back[1]["b_prime"] == 0.8 and math.isnan(back[2]["a_prime"])
+    assert case2.model_dump() == case.model_dump()
+    r = runner.invoke(app, ["plot", str(tmp_path / "sweep.nc"), "--out", str(tmp_path / "p")])
+    assert r.exit_code == 0, r.output
+    assert (tmp_path / "p" / "sweep_sway.png").stat().st_size > 20_000

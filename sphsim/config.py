@@ -94,13 +94,17 @@ class Motion(_Model):
 
 
 class Boundary(_Model):
-    """A solid rectangle of boundary particles (an obstacle, a paddle), optionally moving."""
+    """A solid rectangle or circle of boundary particles (an obstacle, a paddle, a floating
+    section), optionally moving."""
 
     name: str = _f(..., "", "boundary tag; recorded with every particle of it")
     x: Range = _f(..., "m", "x range of the solid rectangle")
     y: Range = _f(..., "m", "y range of the solid rectangle")
     layers: Annotated[Int, Field(ge=1, le=1000)] = _f(
         3, "", "particle layers inside the outline (3 as in the seed paper; large fills it)")
+    shape: Literal["rectangle", "circle"] = _f(
+        "rectangle", "", "rectangle x by y, or the circle inscribed in the square x by y (its "
+                         "layers are rings spaced dx)")
     motion: Motion = Field(default_factory=Motion, description="prescribed motion")
 
     @field_validator("x", "y")
@@ -291,9 +295,10 @@ class Sway(_Model):
     the run length follow from beam, draft and omega'. Any of those keys given in the case
     itself wins over the sizing."""
 
-    section: Literal["rectangle"] = _f("rectangle", "", "shape of the section")
+    section: Literal["rectangle", "circle"] = _f(
+        "rectangle", "", "shape of the section (circle: half-immersed, diameter B)")
     beam: Pos = _f(..., "m", "beam B")
-    draft: Pos = _f(..., "m", "draft T")
+    draft: Pos | None = _f(None, "m", "draft T (rectangle; a circle's is B / 2)")
     omega_prime: Pos = _f(..., "", "omega sqrt(B / 2 g)")
     amplitude: Pos | None = _f(None, "m", "sway amplitude A (default B / 20)")
     ramp_periods: NonNeg = _f(2.0, "periods", "smooth start-up of the motion")
@@ -308,6 +313,17 @@ class Sway(_Model):
         1.0, "wave lengths", "length of each damping layer")
     draft_cells: Annotated[Float, Field(ge=2, le=1000)] = _f(
         10.0, "", "proposed dx = T / draft_cells (when solver.dx is not given)")
+
+    @model_validator(mode="after")
+    def _draft(self):
+        if self.section == "circle":
+            if self.draft is not None and abs(self.draft - 0.5 * self.beam) > 1e-9 * self.beam:
+                raise ValueError("a circle's draft is half its beam (half-immersed); leave "
+                                 "draft out")
+            self.__dict__["draft"] = 0.5 * self.beam  # no re-validation
+        elif self.draft is None:
+            raise ValueError("a rectangle needs its draft")
+        return self
 
 
 class Case(_Model):
@@ -679,6 +695,10 @@ def check_geometry(case: Case, *, source: str = "<case>", lines: dict | None = N
         if b.x[0] < -3 * dx or b.x[1] > L + 3 * dx or b.y[0] < -3 * dx or b.y[1] > H:
             fail(("boundaries", i), f"boundary {b.name!r} x={list(b.x)} y={list(b.y)} lies outside "
                  f"the tank [0, {L}] x [0, {H}]")
+        wx, wy = b.x[1] - b.x[0], b.y[1] - b.y[0]
+        if b.shape == "circle" and abs(wx - wy) > 1e-9 * max(wx, wy):
+            fail(("boundaries", i, "shape"), f"circle {b.name!r} needs a square x by y (got "
+                 f"{wx:g} by {wy:g})")
     if not DX_RANGE[0] <= dx <= DX_RANGE[1]:  # h**2, 1/h**2 in the kernels must stay floats
         fail(("solver", "dx"), f"dx={dx} m is outside the range sphsim handles "
              f"[{DX_RANGE[0]:g}, {DX_RANGE[1]:g}] m")

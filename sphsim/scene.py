@@ -90,6 +90,22 @@ def resolve_damping(case: Case, wm) -> tuple | None:
     return (x0, length, d.r_max)
 
 
+def circle_layers(xc, yc, R, dx, layers):
+    """Rings of radius R - (k + 1/2) dx, k < layers, each with particles spaced as close to
+    dx as a whole number around it allows (the volume of each particle stays about dx^2)."""
+    xs, ys = [], []
+    for k in range(layers):
+        r = R - (k + 0.5) * dx
+        if r <= 0.25 * dx:
+            if r > -0.5 * dx:
+                xs.append(np.array([xc])); ys.append(np.array([yc]))
+            break
+        n = max(1, int(round(2 * np.pi * r / dx)))
+        th = (np.arange(n) + 0.5) * 2 * np.pi / n
+        xs.append(xc + r * np.cos(th)); ys.append(yc + r * np.sin(th))
+    return np.concatenate(xs), np.concatenate(ys)
+
+
 def damping_layers(case: Case, wm) -> tuple | None:
     """Every sponge layer as (x0, length, r_max, direction): the downstream one of
     resolve_damping (direction +1) and, when damping.ends has 'left', its mirror from x = 0
@@ -116,7 +132,10 @@ def build_scene(case: Case) -> Scene:
     tag_names: list[str] = []
     motions = {}
 
-    boxes = [(b.x[0], b.x[1], b.y[0], b.y[1]) for b in case.boundaries]
+    boxes = [(b.x[0], b.x[1], b.y[0], b.y[1]) for b in case.boundaries
+             if b.shape == "rectangle"]
+    circles = [(0.5 * (b.x[0] + b.x[1]), 0.5 * (b.y[0] + b.y[1]), 0.5 * (b.x[1] - b.x[0]))
+               for b in case.boundaries if b.shape == "circle"]
     wm = resolve_wavemaker(case)
     for b in case.fluid:
         x, y = _lattice(b.x[0], b.x[1], b.y[0], b.y[1], dx)
@@ -124,6 +143,8 @@ def build_scene(case: Case) -> Scene:
         tol = 0.5 * dx - 1e-9 * dx
         for (a0, a1, c0, c1) in boxes:
             keep &= ~((x > a0 - tol) & (x < a1 + tol) & (y > c0 - tol) & (y < c1 + tol))
+        for (xc, yc, R) in circles:  # lattice points outside R: gaps of dx / 2 to 3 dx / 2
+            keep &= np.hypot(x - xc, y - yc) >= R  # to the first ring, dx on average
         x, y = x[keep], y[keep]
         tag_names.append(b.name)
         depth = np.maximum(b.y[1] - y, 0.0)
@@ -141,10 +162,14 @@ def build_scene(case: Case) -> Scene:
         tags.append(np.full(x.size, len(tag_names) - 1)); rhos.append(np.full(x.size, rho0))
 
     for b in case.boundaries:
-        x, y = _lattice(b.x[0], b.x[1], b.y[0], b.y[1], dx)
-        d = np.minimum.reduce([x - b.x[0], b.x[1] - x, y - b.y[0], b.y[1] - y])
-        keep = d < b.layers * dx
-        x, y = x[keep], y[keep]
+        if b.shape == "circle":
+            x, y = circle_layers(0.5 * (b.x[0] + b.x[1]), 0.5 * (b.y[0] + b.y[1]),
+                                 0.5 * (b.x[1] - b.x[0]), dx, b.layers)
+        else:
+            x, y = _lattice(b.x[0], b.x[1], b.y[0], b.y[1], dx)
+            d = np.minimum.reduce([x - b.x[0], b.x[1] - x, y - b.y[0], b.y[1] - y])
+            keep = d < b.layers * dx
+            x, y = x[keep], y[keep]
         tag_names.append(b.name)
         if b.motion.type != "fixed":
             motions[len(tag_names) - 1] = from_config(b.motion)
@@ -174,5 +199,5 @@ def build_scene(case: Case) -> Scene:
     if "bottom" in case.domain.walls:
         solids.append((-np.inf, np.inf, -np.inf, 0.0))
     solids += [(b.x[0], b.x[1], b.y[0], b.y[1]) for b in case.boundaries
-               if b.motion.type == "fixed"]
+               if b.motion.type == "fixed" and b.shape == "rectangle"]
     return Scene(parts, grid, motions, solids, wm, damping_layers(case, wm))

@@ -7,7 +7,8 @@ Deep-water radiated waves have length L = 2 pi g / omega^2 and group speed c_g =
   potential-flow reference (sphsim/potential.py) holds;
 - each side: free water max(side_factor L, B) between the body and a damping layer of
   damping_factor L at each end (damping.ends = [left, right]);
-- the body: the rectangle B x (T + freeboard T) centred in the tank, floating at draft T,
+- the body: the rectangle B x (T + freeboard T) centred in the tank, floating at draft T (a
+  circle of diameter B: half-immersed, T = B / 2),
   moved by x(t) = A sin(omega t) with a ramp of ramp_periods periods, A = B / 20 by default;
 - dx = T / draft_cells (10 by default), end time = ramp + (1 + cycles) periods;
 - the window of postprocess (sphsim/post/coefficients.py) starts one period after the ramp and
@@ -88,7 +89,7 @@ def expand_sway(data: dict) -> dict:
     out.setdefault("fluid", [{"name": "water", "x": [0.0, s["length"]],
                               "y": [0.0, s["depth"]]}])
     out.setdefault("boundaries", [{
-        "name": "body", "x": list(s["body_x"]), "y": list(s["body_y"]),
+        "name": "body", "x": list(s["body_x"]), "y": list(s["body_y"]), "shape": sw.section,
         "motion": {"type": "sinusoidal", "axis": "x", "amplitude": s["amplitude"],
                    "omega": s["omega"], "ramp": s["ramp"]}}])
     out.setdefault("damping", {"length": s["layer"], "ends": ["left", "right"]})

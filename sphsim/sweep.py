@@ -309,17 +309,24 @@ def plot_sway(rows, case, path) -> Path:
 
     from . import potential as pt
 
-    ok = [r for r in rows if r.get("status") == "finished" and "a_prime" in r]
+    from .post.coefficients import section_of
+    from .post.reference import vugts_circle
+
+    ok = [r for r in rows if r.get("status") == "finished" and "a_prime" in r
+          and np.isfinite(r.get("a_prime", np.nan))]
     b = next(b for b in case.boundaries if b.motion.type == "sinusoidal")
     beam = b.x[1] - b.x[0]
     draft = max(f.y[1] for f in case.fluid) - b.y[0]
     w = np.linspace(0.3, 1.8, 61)
-    ref = pt.curve(pt.rectangle(beam, draft, 120), w, case.g)
+    ref = pt.curve(section_of(b, draft), w, case.g)
     fig, ax = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
     for a, key, label in ((ax[0], "a", "a22' = a22 / (rho A0)"),
                           (ax[1], "b", "b22' = b22 / (rho A0) sqrt(B / 2g)")):
         a.plot(w, [math.nan if r["irregular"] else r[f"{key}22_prime"] for r in ref], "k-",
                lw=1, label="potential flow (Frank close-fit; gaps: irregular frequencies)")
+        if b.shape == "circle":
+            wv, val, _ = vugts_circle(f"{key}xx")
+            a.plot(wv, val, "s", mfc="none", color="0.3", ms=5, label="Vugts (1968) experiment")
         if ok:
             yerr = [r.get(f"{key}_prime_scatter", 0.0) for r in ok]
             a.errorbar([r["omega_prime"] for r in ok], [r[f"{key}_prime"] for r in ok],
@@ -328,7 +335,8 @@ def plot_sway(rows, case, path) -> Path:
         a.set_ylabel(label)
         a.grid(alpha=0.3)
     ax[0].legend(fontsize=8)
-    fig.suptitle(f"Sway of a B = {beam:g} m, T = {draft:g} m section, dx = {case.solver.dx:g} m")
+    what = f"circle, B = {beam:g} m" if b.shape == "circle" else f"B = {beam:g} m, T = {draft:g} m section"
+    fig.suptitle(f"Sway of a {what}, dx = {case.solver.dx:g} m")
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return Path(path)

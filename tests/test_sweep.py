@@ -164,3 +164,28 @@ def test_sway_curves_plot_from_a_sweep_table(tmp_path):
     r = runner.invoke(app, ["plot", str(tmp_path / "sweep.nc"), "--out", str(tmp_path / "p")])
     assert r.exit_code == 0, r.output
     assert (tmp_path / "p" / "sweep_sway.png").stat().st_size > 20_000
+
+
+def test_circle_section_rings_and_fluid_around_it():
+    case = case_from_text(SWAY.replace("  draft: 0.2\n", "  section: circle\n"))
+    assert case.sway.draft == 0.2 and case.boundaries[0].shape == "circle"
+    sc = build_scene(case)
+    p = sc.particles
+    body = p.tag == p.tags.index("body")
+    b = case.boundaries[0]
+    xc, yc, R = 0.5 * (b.x[0] + b.x[1]), 0.5 * (b.y[0] + b.y[1]), 0.5 * (b.x[1] - b.x[0])
+    assert yc == pytest.approx(case.fluid[0].y[1])  # half-immersed
+    dx = case.solver.dx
+    r_body = np.hypot(p.x[body] - xc, p.y[body] - yc)
+    rings = np.unique(np.round((R - r_body) / dx - 0.5).astype(int))
+    assert list(rings) == [0, 1, 2]
+    assert body.sum() == pytest.approx(np.pi * (R**2 - (R - 3 * dx) ** 2) / dx**2, rel=0.02)
+    fluid = p.kind == FLUID
+    r_fluid = np.hypot(p.x[fluid] - xc, p.y[fluid] - yc)
+    assert r_fluid.min() >= R
+    gap = r_fluid[r_fluid < R + dx] - (R - 0.5 * dx)
+    assert gap.min() >= 0.5 * dx and gap.mean() == pytest.approx(dx, rel=0.15)
+    with pytest.raises(CaseError, match="half its beam"):
+        case_from_text(SWAY.replace("  draft: 0.2\n", "  section: circle\n  draft: 0.1\n"))
+    with pytest.raises(CaseError, match="needs its draft"):
+        case_from_text(SWAY.replace("  draft: 0.2\n", ""))

@@ -52,9 +52,18 @@ def radiation_coefficients(t, force, amplitude, omega, window=None, rho=1000.0, 
     return out
 
 
+def section_of(boundary, draft: float, panels: int = 120):
+    """The potential-flow section of a boundary floating at `draft`."""
+    from .. import potential as pt
+    beam = boundary.x[1] - boundary.x[0]
+    if boundary.shape == "circle":
+        return pt.circle(0.5 * beam, panels)
+    return pt.rectangle(beam, draft, panels)
+
+
 def sway_analysis(res, window=None) -> list[dict]:
     """Coefficients of every boundary in sinusoidal sway (motion.axis = x) whose force was
-    recorded, against the deep-water potential-flow reference of its rectangle
+    recorded, against the deep-water potential-flow reference of its section (rectangle, or half-immersed circle)
     (sphsim/potential.py). The window starts one period after the ramp and ends when the first
     waves reflected from the nearer end wall come back (deep-water group speed g / 2 omega),
     or at the end of the run."""
@@ -71,15 +80,20 @@ def sway_analysis(res, window=None) -> list[dict]:
             continue
         beam = b.x[1] - b.x[0]
         draft = level - b.y[0]
+        circle = b.shape == "circle"
+        area = (0.5 * math.pi * (0.5 * beam) ** 2 if abs(draft - 0.5 * beam) < 1e-9 * beam
+                else float("nan")) if circle else beam * draft
         T = 2 * math.pi / mo.omega
         cg = g / (2 * mo.omega)
         gap = min(b.x[0], case.domain.length - b.x[1])
         t_back = 2 * gap / cg
         win = window or (mo.ramp + T, min(float(t[-1]), t_back))
         F = ser[f"force_pressure_x_{b.name}"].values + ser[f"force_viscous_x_{b.name}"].values
-        r = radiation_coefficients(t, F, mo.amplitude, mo.omega, win, rho, beam * draft, beam, g)
-        ref = pt.solve(pt.rectangle(beam, draft, 120), mo.omega, g)
-        r.update({"body": b.name, "beam": beam, "draft": draft,
+        if not math.isfinite(area):
+            continue  # a circle not floating half-immersed: no reference here
+        r = radiation_coefficients(t, F, mo.amplitude, mo.omega, win, rho, area, beam, g)
+        ref = pt.solve(section_of(b, draft), mo.omega, g)
+        r.update({"body": b.name, "beam": beam, "draft": draft, "section": b.shape,
                   "reflection_returns_at": t_back,
                   "a_prime_potential": ref["a22_prime"], "b_prime_potential": ref["b22_prime"],
                   "irregular": ref["irregular"],

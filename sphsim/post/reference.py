@@ -23,3 +23,12 @@ def martin_moyce_front():
     T = np.array([float(r[1]) for r in rows if r[0] == "MM_n2=2_front_T_Z"])
     Z = np.array([float(r[2]) for r in rows if r[0] == "MM_n2=2_front_T_Z"])
     return T, Z, source
+
+
+def vugts_circle(quantity: str, kind: str = "experimental"):
+    """Vugts (1968), half-immersed circle: (w', value, source) of `quantity` ('axx' sway added
+    mass a', 'bxx' sway damping b', ...) for kind 'experimental' or 'analytical'."""
+    header, rows, source = _read("vugts1968_circle_experimental_and_theory.csv")
+    import csv
+    sel = [r for r in csv.reader([",".join(r) for r in rows]) if r[0] == quantity and r[2] == kind]
+    return (np.array([float(r[3]) for r in sel]), np.array([float(r[4]) for r in sel]), source)

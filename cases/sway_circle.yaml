@@ -1,0 +1,17 @@
+# Forced sway of a half-immersed circular cylinder, diameter B = 0.4 m (R = 0.2 m), at
+# omega' = omega sqrt(B / 2g) = 1.0, amplitude B / 20, against Vugts' (1968) experiments and
+# the potential-flow curve (Frank close-fit; Ursell-Tasai in Vugts). The `sway` block sizes the
+# tank as for the rectangle (sphsim/sway.py): depth L / 2, L of water and a damping layer of L
+# at each end, dx = R / 10. The body's three layers are rings spaced dx.
+# Run:    sphsim run cases/sway_circle.yaml && sphsim postprocess sway_circle.nc
+# Sweep:  sphsim sweep cases/sway_circle.yaml --vary sway.omega_prime=0.5:1.5:0.1
+name: sway_circle
+description: forced sway of a half-immersed circle at omega' = 1
+sway:
+  section: circle
+  beam: 0.4
+  omega_prime: 1.0
+solver:
+  scheme: wcsph
+output:
+  path: sway_circle.nc

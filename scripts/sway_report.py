@@ -32,7 +32,9 @@ def row(path, label):
         body = s["body"]
         m = (t >= s["window"][0]) & (t <= s["window"][1])
         fy = ser[f"force_pressure_y_{body}"].values + ser[f"force_viscous_y_{body}"].values
-        buoy = r.case.physics.rho0 * r.case.g * s["beam"] * s["draft"]
+        area = (0.5 * np.pi * (0.5 * s["beam"]) ** 2 if s.get("section") == "circle"
+                else s["beam"] * s["draft"])
+        buoy = r.case.physics.rho0 * r.case.g * area
         wall = float(ser["wall_time"].values[-1])
         return (f"| {label} | {r.case.solver.scheme} | {r.case.solver.dx:g} | "
                 f"{r.snapshots.sizes['particle']} | {int(ser['step'].values[-1])} | {wall:.0f} | "
@@ -53,7 +55,8 @@ def main(argv=None):
     ap.add_argument("--note", action="append", default=[])
     a = ap.parse_args(argv)
     labels = a.label + [Path(p).stem for p in a.results[len(a.label):]]
-    lines = ["# Forced sway of the B/T = 2 rectangle (cases/sway_rectangle.yaml)", "",
+    lines = ["# Forced sway: the B/T = 2 rectangle (cases/sway_rectangle.yaml) and the "
+             "half-immersed circle (cases/sway_circle.yaml)", "",
              "Made by `python scripts/sway_report.py " + " ".join(sys.argv[1:]) + "`. "
              "Reference: Frank close-fit potential flow, deep water (sphsim/potential.py). "
              "± is the standard deviation of the per-cycle fits; Fy / rho g B T is the mean "

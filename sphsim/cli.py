@@ -289,21 +289,6 @@ def sweep(case: Path = typer.Argument(..., help="case YAML file"),
     _guard(body)
 
 
-def _range(text: str):
-    """'a:b:step' (b included) or 'a,b,c' -> list of floats."""
-    import numpy as np
-    try:
-        if ":" in text:
-            a, b, st = (float(v) for v in text.split(":"))
-            if st <= 0 or b < a:
-                raise ValueError
-            return list(np.round(np.arange(a, b + 0.5 * st, st), 12))
-        return [float(v) for v in text.split(",")]
-    except ValueError:
-        raise CaseError(f"--omega-prime: expected 'start:stop:step' or 'a,b,c', "
-                        f"got '{text}'") from None
-
-
 @app.command()
 def reference(section: str = typer.Option("rectangle", help="rectangle or circle"),
               beam: float = typer.Option(1.0, help="beam B [m] (circle: 2 R)"),
@@ -323,7 +308,11 @@ def reference(section: str = typer.Option("rectangle", help="rectangle or circle
             raise CaseError("--beam and --draft must be > 0 and --panels at least 8")
         sec = (pt.rectangle(beam, draft, panels) if section == "rectangle"
                else pt.circle(0.5 * beam, panels))
-        rows = pt.curve(sec, _range(omega_prime))
+        from .sweep import parse_values
+        ws = parse_values(omega_prime, "", flag="--omega-prime")
+        if not all(isinstance(w, float) for w in ws):
+            raise CaseError(f"--omega-prime: expected numbers, got '{omega_prime}'")
+        rows = pt.curve(sec, ws)
         lines = ["omega_prime,omega,a22_prime,b22_prime,b22_prime_from_waves,irregular"]
         for r in rows:
             lines.append(f"{r['omega_prime']:.4f},{r['omega']:.5f},{r['a22_prime']:.5f},"

@@ -25,7 +25,7 @@ CORE_COLUMNS = ("status", "attempts", "skipped", "particles", "steps", "t_end", 
                 "wall_per_sim_s", "message")
 
 
-def parse_values(text: str, key: str) -> list:
+def parse_values(text: str, key: str, flag: str = "--vary") -> list:
     """'a:b:step' (b included), 'a,b,c' (numbers or words) -> values."""
     try:
         if ":" in text:
@@ -41,8 +41,8 @@ def parse_values(text: str, key: str) -> list:
         except ValueError:
             return vals
     except ValueError:
-        raise CaseError(f"--vary {key}: expected 'start:stop:step' (stop > start, step > 0) or "
-                        f"'a,b,c', got '{text}'") from None
+        raise CaseError(f"{flag} {key}".rstrip() + ": expected 'start:stop:step' (stop > start, "
+                        f"step > 0) or 'a,b,c', got '{text}'") from None
 
 
 def parse_vary(specs: list[str]) -> list[tuple[str, list]]:

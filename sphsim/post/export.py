@@ -9,6 +9,7 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from ..errors import CaseError
+from ..particles import LOST
 from .plots import frame_index
 
 
@@ -32,7 +33,7 @@ def export_vtk(res, outdir, frames: list[int] | None = None) -> list[Path]:
     files, entries = [], []
     for k in frames:
         s = snaps.isel(time=k)
-        keep = s["kind"].values != 2
+        keep = s["kind"].values != LOST
         x = s["x"].values[keep].astype(np.float64)
         y = s["y"].values[keep].astype(np.float64)
         u = s["u"].values[keep].astype(np.float64)

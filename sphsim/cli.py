@@ -128,6 +128,38 @@ def postprocess(result: Path = typer.Argument(..., help="result .nc file"),
 
 
 @app.command()
+def stability(result: Path = typer.Argument(..., help="result .nc file"),
+              still: Optional[bool] = typer.Option(None, "--still/--not-still", help="apply "
+                                                   "the still-water criteria (default: detected "
+                                                   "from the case)"),
+              as_json: bool = typer.Option(False, "--json", help="print JSON instead of text")):
+    """Check a finished run for instability: NaN, lost particles, wall penetration, mass,
+    energy growth beyond the work of moving boundaries, dt collapse, and for still water the
+    spurious speed and the flatness of the surface. Exit code 1 when a criterion fails.
+
+    Example: sphsim stability hydrostatic.nc
+    """
+    def body():
+        from .post.result import open_result
+        from .post.stability import assess
+
+        res = open_result(result)
+        try:
+            crit = assess(res, still)
+        finally:
+            res.close()
+        if as_json:
+            typer.echo(json.dumps([c.__dict__ for c in crit], indent=2))
+        else:
+            for c in crit:
+                typer.echo(c.format())
+        failed = [c.name for c in crit if not c.passed]
+        if failed:
+            raise RunFailed(f"{result}: failed {', '.join(failed)}")
+    _guard(body)
+
+
+@app.command()
 def bench(case: Path = typer.Option(Path(__file__).parent.parent / "cases" / "dam_break.yaml",
                                     help="case to time"),
           steps: int = typer.Option(2000, help="steps to time per thread count"),

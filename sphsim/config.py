@@ -36,6 +36,7 @@ Range = tuple[Float, Float]
 
 # limits that keep a case from exhausting memory or overflowing the estimates
 MAX_PARTICLES = 5e7
+MIN_BLOCK_CELLS = 4  # particle spacings across the thinnest fluid block
 MAX_STEPS = 1e15
 MAX_SNAPSHOTS = 1e9
 MAX_VALUES = 100_000  # scalars and containers in a case, aliases expanded
@@ -689,8 +690,10 @@ def check_geometry(case: Case, *, source: str = "<case>", lines: dict | None = N
         if b.x[0] < -1e-12 or b.x[1] > L + 1e-12 or b.y[0] < -1e-12 or b.y[1] > H + 1e-12:
             fail(("fluid", i), f"fluid block {b.name!r} x={list(b.x)} y={list(b.y)} lies outside "
                  f"the tank [0, {L}] x [0, {H}]")
-        if min(b.x[1] - b.x[0], b.y[1] - b.y[0]) < dx:
-            fail(("fluid", i), f"fluid block {b.name!r} is thinner than one particle spacing dx={dx}")
+        if min(b.x[1] - b.x[0], b.y[1] - b.y[0]) < MIN_BLOCK_CELLS * dx - 1e-9 * dx:
+            fail(("fluid", i), f"fluid block {b.name!r} is {min(b.x[1] - b.x[0], b.y[1] - b.y[0]):g} m "
+                 f"thin: fewer than {MIN_BLOCK_CELLS} particle spacings dx={dx} (a kernel "
+                 "support of 2h = 2.6 dx would not fit inside it); refine dx")
     for i, b in enumerate(case.boundaries):
         if b.x[0] < -3 * dx or b.x[1] > L + 3 * dx or b.y[0] < -3 * dx or b.y[1] > H:
             fail(("boundaries", i), f"boundary {b.name!r} x={list(b.x)} y={list(b.y)} lies outside "
@@ -746,6 +749,10 @@ def check_geometry(case: Case, *, source: str = "<case>", lines: dict | None = N
             fail(("wavemaker", "kh"), f"kh={wm.kh} is outside [0.001, 50]")
         if wm.period is not None and not wm.period * math.sqrt(case.g / case.fluid_depth) > 0.05:
             fail(("wavemaker", "period"), f"period={wm.period} s is too short for the depth")
+        if wm.wave_height is not None and wm.wave_height < dx:
+            fail(("wavemaker", "wave_height"), f"wave height H={wm.wave_height} m is below one "
+                 f"particle spacing dx={dx} m: the wave cannot be resolved (refine dx to H/10 "
+                 "for 3% accuracy)")
         if wm.x is not None and not 0 < wm.x < L / 2:
             fail(("wavemaker", "x"), f"paddle position x={wm.x} must lie in (0, {L / 2})")
     for i, xg in enumerate(case.probes.gauges):

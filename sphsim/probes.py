@@ -73,14 +73,22 @@ class Observers:
             from .solvers.isph import SERIES
             self.fields.update(SERIES)
         self.tags: list[str] = []
+        self.moving: dict[str, object] = {}
         if case.probes.boundary_forces:
             from .scene import build_tag_names
-            self.tags = [t for t, is_boundary in build_tag_names(case) if is_boundary]
+            names = build_tag_names(case)
+            self.tags = [t for t, is_boundary in names if is_boundary]
+            if scene is not None:
+                self.moving = {names[k][0]: kin for k, kin in scene.motions.items()}
             for t in self.tags:
                 for part, what in (("pressure", "pressure"), ("viscous", "viscous")):
                     for ax in "xy":
                         self.fields[f"force_{part}_{ax}_{t}"] = (
                             "N m-1", f"{ax} force per unit length of the fluid on '{t}', {what} part")
+                if t in self.moving:
+                    self.fields[f"power_{t}"] = (
+                        "W m-1", f"power per unit length the moving '{t}' gives the fluid, "
+                                 "-F . V (its integral is the work that may enter the fluid's energy)")
 
     def measure(self, state, dt: float, solver=None) -> dict:
         p = state.particles
@@ -127,4 +135,9 @@ class Observers:
                 row[f"force_pressure_y_{t}"] = float(f["py"][sel].sum())
                 row[f"force_viscous_x_{t}"] = float(f["vx"][sel].sum())
                 row[f"force_viscous_y_{t}"] = float(f["vy"][sel].sum())
+                if t in self.moving:
+                    V = self.moving[t](state.t)[1]
+                    fx = row[f"force_pressure_x_{t}"] + row[f"force_viscous_x_{t}"]
+                    fy = row[f"force_pressure_y_{t}"] + row[f"force_viscous_y_{t}"]
+                    row[f"power_{t}"] = -(fx * V[0] + fy * V[1])
         return row

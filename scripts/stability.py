@@ -1,0 +1,140 @@
+"""Stability on hard cases, both solvers: runs sphsim.stability_suite.HARD_CASES, checks the
+criteria of sphsim.post.stability automatically and writes docs/validation/stability.md (with
+the JSON rows beside it) and the dam-break wall-pressure plot.
+
+    python scripts/stability.py [--size full|small] [--only NAME ...] [--out-dir out/stability]
+
+Rows already in the JSON file for the same size are kept and not re-run (a session that ends
+mid-study loses only the case in progress); --again re-runs them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from sphsim.stability_suite import HARD_CASES, by_name, run_hard_case  # noqa: E402
+
+DOC = ROOT / "docs" / "validation"
+
+
+def wall_plot(outdir: Path, size: str, path: Path) -> bool:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from sphsim.post.result import open_result
+    fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    drawn = False
+    for scheme in ("wcsph", "isph"):
+        f = outdir / f"dam_break_impact_{scheme}_{size}.nc"
+        if not f.exists():
+            continue
+        r = open_result(f)
+        se, sn = r.series, r.snapshots
+        ax[0].plot(se["time"], se["force_pressure_x_right"], label=scheme)
+        tags = sn.attrs["tags"].split(",")
+        sel = sn["tag"].values == tags.index("right")
+        y = sn["y"].values[0][sel]
+        low = y < 0.5
+        pmax = [float(np.nanmax(sn["p"].values[k][sel][low])) for k in range(sn.sizes["time"])]
+        ax[1].plot(sn["time"], np.array(pmax) / 1000.0, "o-", ms=3, label=scheme)
+        r.close()
+        drawn = True
+    if not drawn:
+        plt.close(fig)
+        return False
+    ax[0].set_ylabel("pressure force on right wall [N/m]")
+    ax[1].set_ylabel("max wall-particle p, y < 0.5 m [kPa]")
+    ax[1].set_xlabel("t [s]")
+    for a in ax:
+        a.legend()
+        a.grid(alpha=0.3)
+    fig.suptitle(f"dam break impact on the far wall ({size})")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return True
+
+
+def write_md(rows, size, path, argv):
+    lines = ["# Stability on hard cases", "",
+             f"Made by `python scripts/stability.py {' '.join(argv)}` on the project's 2-core "
+             "machine (cases in `sphsim/stability_suite.py`, criteria in "
+             "`sphsim/post/stability.py`; `sphsim stability result.nc` checks one run).", "",
+             "Criteria: the run finished; no NaN; no particle lost or beyond the boundary "
+             "particles; no fluid particle more than dx/2 inside a wall, body or behind the "
+             "piston in any snapshot; mass conserved to 1e-12 with a constant particle count; "
+             "E - E0 - W <= 1% of M g d (W the work of the moving boundaries); dt above the "
+             "floor; for still water also the largest speed below 1% of sqrt(g d) and the "
+             "surface flat within dx/4. Expected outcomes: stable, refused at load (a clear "
+             "message naming the key), or caught by the health check (diagnosis, output kept).",
+             "", "| case | scheme | particles | steps | wall [s] | expected | outcome | "
+             "verdict | criteria (value) |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        crit = "; ".join(f"{'' if c['passed'] else '**FAIL** '}{c['name']} {c['value']:.3g}"
+                         for c in r.get("criteria", []))
+        if r["outcome"] in ("refused", "caught"):
+            msg = r["message"].splitlines()[0].replace("|", "/")
+            crit = (msg + ("; " + crit if crit else ""))[:400]
+        lines.append(f"| {r['case']} | {r['scheme']} | {r.get('particles', '-')} | "
+                     f"{r.get('steps', '-')} | {r['wall_s']:.1f} | {r['expect']} | "
+                     f"{r['outcome']} | {'pass' if r['passed'] else '**FAIL**'} | {crit} |")
+    lines += ["", "## Cases", ""]
+    for hc in HARD_CASES:
+        sets = hc.full if size == "full" else hc.small
+        lines.append(f"- **{hc.name}**: {hc.what}. `{hc.case}` with "
+                     f"`{' '.join('--set ' + s for s in sets)}`"
+                     + (f" (per scheme: {hc.extra})" if hc.extra else "")
+                     + (f"; {hc.note}" if hc.note else ""))
+    path.write_text("\n".join(lines) + "\n")
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--size", choices=["full", "small"], default="full")
+    ap.add_argument("--only", nargs="*")
+    ap.add_argument("--scheme", nargs="*", default=["wcsph", "isph"])
+    ap.add_argument("--out-dir", default=str(ROOT / "out" / "stability"))
+    ap.add_argument("--doc", default=str(DOC / "stability.md"))
+    ap.add_argument("--again", action="store_true")
+    a = ap.parse_args(argv)
+    outdir = Path(a.out_dir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    doc = Path(a.doc)
+    store = doc.with_suffix(".json")
+    rows = json.loads(store.read_text()) if store.exists() else []
+    rows = [r for r in rows if r["size"] == a.size]
+    done = {(r["case"], r["scheme"]) for r in rows}
+    cases = [by_name(n) for n in a.only] if a.only else HARD_CASES
+    for hc in cases:
+        for scheme in hc.schemes:
+            if scheme not in a.scheme:
+                continue
+            if (hc.name, scheme) in done and not a.again:
+                continue
+            print(f"running {hc.name} ({scheme}, {a.size})", flush=True)
+            row = run_hard_case(hc, scheme, a.size, outdir)
+            rows = [r for r in rows if (r["case"], r["scheme"]) != (hc.name, scheme)] + [row]
+            order = {(c.name, s): k for k, c in enumerate(HARD_CASES) for s in ("wcsph", "isph")}
+            rows.sort(key=lambda r: order.get((r["case"], r["scheme"]), 999))
+            store.write_text(json.dumps(rows, indent=1, default=float))
+            write_md(rows, a.size, doc, argv)
+            print(f"  {row['outcome']}, {'pass' if row['passed'] else 'FAIL'} "
+                  f"{row.get('failed', '')} {row['wall_s']:.1f} s", flush=True)
+    if wall_plot(outdir, a.size, doc.with_name("stability_dam_break_wall.png")):
+        print("wrote", doc.with_name("stability_dam_break_wall.png"))
+    bad = [f"{r['case']}/{r['scheme']}" for r in rows if not r["passed"]]
+    print("failed:", ", ".join(bad) if bad else "none")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

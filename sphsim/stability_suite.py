@@ -1,0 +1,138 @@
+"""The hard cases of the stability study, each in a full size (`make validate`,
+scripts/stability.py) and a small one (the fast suite, tests/test_stability.py).
+
+A case either runs and is judged by `post.stability.assess`, or is expected to be refused at
+load time (a CaseError naming the key) or caught by the health check during the run (a
+diagnosis, status failed, output kept): never a NaN field.
+"""
+
+from __future__ import annotations
+
+import math
+import resource
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+CASES = ROOT / "cases"
+
+# the steep wave (H/L = 0.06 at T = 1 s, L = 1.56 m in 0.5 m of water) and the short wave of
+# the high end of the sweep (kh = 3: T = 0.82 s, L = 1.05 m, H/L = 0.04)
+STEEP = ["wavemaker.wave_height=0.0937"]
+SHORT = ["wavemaker.period=0.82", "wavemaker.wave_height=0.042"]
+COARSE_TANK = ["domain.length=3.0", "fluid[0].x=[0,3.0]", "damping.length=1.2",
+               "probes.gauges=[1.05,1.3]", "probes.points=[[1.05,0.3]]"]
+SWAY_OUT = ["output.snapshot_interval=0.25"]
+TALL = ["domain.height=8.0"]
+
+
+@dataclass
+class HardCase:
+    name: str
+    what: str
+    case: str
+    full: list
+    small: list
+    expect: str = "stable"  # stable | refused | caught | stable_or_caught
+    still: bool | None = None
+    schemes: tuple = ("wcsph", "isph")
+    note: str = ""
+    extra: dict = field(default_factory=dict)
+
+
+HARD_CASES = [
+    HardCase("still_water", "still water for 100 gravity-wave crossings (45 s)",
+             "hydrostatic.yaml",
+             ["solver.dx=0.025", "solver.end_time=45", "output.snapshot_interval=1",
+              "output.series_interval=0.02"],
+             ["solver.dx=0.05", "solver.end_time=45", "output.snapshot_interval=1",
+              "output.series_interval=0.05"]),
+    HardCase("dam_break_impact", "dam break to t = 2 s: impact on the far wall and the "
+             "overturning jet", "dam_break.yaml",
+             TALL + ["solver.dx=0.02", "solver.end_time=2.0", "output.snapshot_interval=0.05"],
+             TALL + ["solver.dx=0.05", "solver.end_time=1.5", "output.snapshot_interval=0.05"],
+             note="tank raised from 3 m to 8 m: the run-up on the far wall passes 3 m at t = 1.2 s "
+                  "and its spray (ISPH, dx = 0.05) 6 m at t = 1.4 s; it would leave over the top"),
+    HardCase("steep_waves", "steep waves H/L = 0.06 (T = 1 s) for 30 periods (small: 6)", "wave_tank.yaml",
+             STEEP + ["solver.dx=0.02", "solver.end_time=30", "output.snapshot_interval=1"],
+             STEEP + COARSE_TANK + ["solver.dx=0.04", "solver.end_time=6",
+                                    "output.snapshot_interval=1"]),
+    HardCase("short_waves", "waves at the high end of the sweep, kh = 3 (T = 0.82 s, H/L = "
+             "0.04), 20 periods", "wave_tank.yaml",
+             SHORT + ["solver.dx=0.02", "solver.end_time=16.4", "output.snapshot_interval=1"],
+             SHORT + COARSE_TANK + ["solver.dx=0.03", "solver.end_time=8.2",
+                                    "output.snapshot_interval=1"]),
+    HardCase("sway_large", "sway of the B/T = 2 rectangle at A/B = 0.2, omega' = 1",
+             "sway_rectangle.yaml", ["sway.amplitude=0.08"] + SWAY_OUT,
+             ["sway.amplitude=0.08", "solver.dx=0.04", "sway.cycles=2"] + SWAY_OUT),
+    HardCase("sway_fast", "sway of the rectangle at the highest omega' of the sweep, 1.5",
+             "sway_rectangle.yaml", ["sway.omega_prime=1.5"] + SWAY_OUT,
+             ["sway.omega_prime=1.5", "solver.dx=0.04", "sway.cycles=2"] + SWAY_OUT),
+    HardCase("coarsest_dam_break", "dam break at the coarsest dx the case accepts (column "
+             "width / 4)", "dam_break.yaml",
+             ["solver.dx=0.25", "solver.end_time=2.0"], ["solver.dx=0.25", "solver.end_time=2.0"],
+             expect="stable_or_caught"),
+    HardCase("too_coarse_dam_break", "dam break at dx = column width / 3.9: refused",
+             "dam_break.yaml", ["solver.dx=0.2564"], ["solver.dx=0.2564"], expect="refused"),
+    HardCase("coarsest_waves", "wave tank at the coarsest dx its wave height accepts (dx = H)",
+             "wave_tank.yaml", COARSE_TANK + ["solver.dx=0.05", "solver.end_time=5"],
+             COARSE_TANK + ["solver.dx=0.05", "solver.end_time=5"], expect="stable_or_caught"),
+    HardCase("dt_refused", "WCSPH with solver.dt fixed at 5x the acoustic limit: refused",
+             "dam_break.yaml", ["solver.dx=0.04", "solver.dt=0.0015"],
+             ["solver.dx=0.04", "solver.dt=0.0015"], expect="refused", schemes=("wcsph",)),
+    HardCase("dt_too_large", "solver.dt fixed at 1.9x the acoustic limit (WCSPH; accepted "
+             "at load) and at 0.02 s (ISPH): caught by the health check", "dam_break.yaml",
+             ["solver.dx=0.04", "solver.end_time=1.0"], ["solver.dx=0.04", "solver.end_time=1.0"],
+             expect="caught", extra={"wcsph": ["solver.dt=0.00044"], "isph": ["solver.dt=0.02"]}),
+]
+
+
+def by_name(name: str) -> HardCase:
+    for c in HARD_CASES:
+        if c.name == name:
+            return c
+    raise KeyError(name)
+
+
+def run_hard_case(hc: HardCase, scheme: str, size: str, outdir) -> dict:
+    """Run one hard case with one scheme; returns outcome, criteria and cost."""
+    from .config import load_case
+    from .errors import CaseError
+    from .post.result import open_result
+    from .post.stability import assess
+    from .simulation import Simulation
+
+    out = Path(outdir) / f"{hc.name}_{scheme}_{size}.nc"
+    sets = list(hc.full if size == "full" else hc.small) + list(hc.extra.get(scheme, []))
+    sets += [f"solver.scheme={scheme}", f"output.path={out}", "probes.boundary_forces=true"]
+    row = {"case": hc.name, "scheme": scheme, "size": size, "sets": sets, "expect": hc.expect}
+    t0 = time.perf_counter()
+    try:
+        case = load_case(CASES / hc.case, sets)
+        sim = Simulation(case, overwrite=True)
+    except CaseError as e:
+        row.update(outcome="refused", message=e.format(), passed=hc.expect == "refused",
+                   wall_s=time.perf_counter() - t0)
+        return row
+    res = sim.run()
+    row.update(particles=res.n_particles, steps=res.steps, t=res.t,
+               wall_s=time.perf_counter() - t0, loop_s=res.wall, dx=case.solver.dx,
+               peak_rss_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+    r = open_result(out)
+    try:
+        crit = assess(r, hc.still)
+    finally:
+        r.close()
+    row["criteria"] = [c.__dict__ for c in crit]
+    row["failed"] = [c.name for c in crit if not c.passed]
+    if res.status == "failed":
+        row.update(outcome="caught", message=res.diagnosis.format())
+        nan_free = next(c for c in crit if c.name == "finite").passed
+        row["passed"] = hc.expect in ("caught", "stable_or_caught") and nan_free
+    else:
+        row["outcome"] = "stable" if not row["failed"] else "unstable"
+        row["passed"] = hc.expect in ("stable", "stable_or_caught") and not row["failed"]
+    if math.isfinite(res.t) and res.t > 0:
+        row["wall_per_sim_s"] = res.wall / res.t
+    return row

@@ -27,6 +27,9 @@ demo: $(STAMP)
 validate: $(STAMP)
 	$(BIN)/python scripts/validate.py
 	$(BIN)/python scripts/isph_vs_wcsph.py --dx 0.02
+	$(BIN)/python scripts/stability.py --size full
+	$(BIN)/python scripts/speed_vs_error.py
+	$(BIN)/python scripts/scaling.py
 
 bench: $(STAMP)
 	$(BIN)/sphsim bench --steps 2000 --threads 1,2

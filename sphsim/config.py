@@ -88,8 +88,13 @@ class Motion(_Model):
 
     type: Literal["fixed", "constant", "sinusoidal"] = _f("fixed", "", "kind of motion")
     velocity: Range = _f((0.0, 0.0), "m/s", "velocity (u, v) for type=constant")
-    axis: Literal["x", "y"] = _f("x", "", "direction of a sinusoidal motion")
-    amplitude: NonNeg = _f(0.0, "m", "displacement amplitude A of x(t) = A sin(omega t)")
+    axis: Literal["x", "y", "roll"] = _f(
+        "x", "", "direction of a sinusoidal motion: x (sway, surge), y (heave) or roll (rotation "
+                 "about `centre`, counter-clockwise positive)")
+    amplitude: NonNeg = _f(0.0, "m", "displacement amplitude A of x(t) = A sin(omega t) (rad "
+                                     "for roll)")
+    centre: Optional[Range] = _f(None, "m", "centre of roll and of the recorded moment "
+                                            "(default: the centre of the boundary's rectangle)")
     omega: NonNeg = _f(0.0, "rad/s", "angular frequency of a sinusoidal motion")
     ramp: NonNeg = _f(0.0, "s", "duration of the smooth start-up ramp (0: none)")
 

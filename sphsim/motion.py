@@ -3,8 +3,10 @@
 Every motion is a `Kinematics`: constant velocity, or a sum of harmonics along one axis
     X(t) = r(t) sum_n A_n sin(n omega t + phi_n)
 with the smooth ramp r(t) = (1 - cos(pi t / T_r)) / 2 for t < T_r (then 1), so displacement,
-velocity and acceleration all start from zero. Sinusoidal sway (one harmonic) and the piston
-wavemaker (one or two harmonics, `wavemaker.py`) are both of this form.
+velocity and acceleration all start from zero. Sinusoidal sway and heave (one harmonic) and the
+piston wavemaker (one or two harmonics, `wavemaker.py`) are of this form; roll is the same
+series for the angle theta(t) about a centre c, each particle at c + R(theta) (x0 - c) with
+velocity theta' k x r and acceleration theta'' k x r - theta'^2 r (r = x - c).
 """
 
 from __future__ import annotations
@@ -36,13 +38,16 @@ class Kinematics:
     phases: list = field(default_factory=list)
     ramp_time: float = 0.0
     velocity: tuple = (0.0, 0.0)  # constant velocity (no harmonics)
+    centre: tuple = (0.0, 0.0)  # reference point: centre of roll and of the moment at rest
 
-    def __call__(self, t: float):
-        """(displacement, velocity, acceleration) as 2-vectors [m, m/s, m/s^2]."""
-        d = np.zeros(2); v = np.zeros(2); a = np.zeros(2)
-        if not self.amplitudes:
-            V = np.asarray(self.velocity, dtype=float)
-            return V * t, V.copy(), a
+    ROLL = 2
+
+    @property
+    def rolls(self) -> bool:
+        return self.axis == self.ROLL and bool(self.amplitudes)
+
+    def series(self, t: float):
+        """X, X', X'' of the harmonic series with its ramp (angle for roll)."""
         r, r1, r2 = ramp(t, self.ramp_time)
         X = X1 = X2 = 0.0
         for n, (A, phi) in enumerate(zip(self.amplitudes, self.phases), start=1):
@@ -51,20 +56,64 @@ class Kinematics:
             X += A * s
             X1 += A * w * c
             X2 -= A * w * w * s
+        return r * X, r1 * X + r * X1, r2 * X + 2.0 * r1 * X1 + r * X2
+
+    def reference(self, t: float):
+        """Where the reference point (`centre` at rest) is at time t."""
+        if self.rolls:
+            return np.asarray(self.centre, float)
+        return np.asarray(self.centre, float) + self(t)[0]
+
+    def __call__(self, t: float):
+        """(displacement, velocity, acceleration) as 2-vectors [m, m/s, m/s^2]."""
+        d = np.zeros(2); v = np.zeros(2); a = np.zeros(2)
+        if not self.amplitudes:
+            V = np.asarray(self.velocity, dtype=float)
+            return V * t, V.copy(), a
+        if self.axis == self.ROLL:  # no translation; the angle is in `series`
+            return d, v, a
         k = self.axis
-        d[k] = r * X
-        v[k] = r1 * X + r * X1
-        a[k] = r2 * X + 2.0 * r1 * X1 + r * X2
+        d[k], v[k], a[k] = self.series(t)
         return d, v, a
 
+    def rigid(self, x0, y0, t: float):
+        """Positions, velocities and accelerations of points at (x0, y0) at rest."""
+        if not self.rolls:
+            d, v, a = self(t)
+            n = np.size(x0)
+            return (x0 + d[0], y0 + d[1], np.full(n, v[0]), np.full(n, v[1]), np.full(n, a[0]),
+                    np.full(n, a[1]))
+        th, w, al = self.series(t)
+        xc, yc = self.centre
+        c, s = math.cos(th), math.sin(th)
+        rx = c * (x0 - xc) - s * (y0 - yc)
+        ry = s * (x0 - xc) + c * (y0 - yc)
+        return (xc + rx, yc + ry, -w * ry, w * rx, -al * ry - w * w * rx, al * rx - w * w * ry)
 
-def from_config(m: Motion) -> Kinematics:
+    def power(self, fx: float, fy: float, mz: float, t: float) -> float:
+        """Power the motion gives the fluid when the fluid exerts (fx, fy) and the moment mz
+        about the reference point on the boundary: -(F . V + M theta')."""
+        if self.rolls:
+            return -mz * self.series(t)[1]
+        V = self(t)[1]
+        return -(fx * V[0] + fy * V[1])
+
+
+def from_config(m: Motion, centre=(0.0, 0.0)) -> Kinematics:
+    """Kinematics of a configured motion; `centre` is the boundary's centre, used when the
+    motion gives none."""
+    c = tuple(m.centre) if m.centre is not None else tuple(centre)
     if m.type == "constant":
-        return Kinematics(velocity=tuple(m.velocity))
+        return Kinematics(velocity=tuple(m.velocity), centre=c)
     if m.type == "sinusoidal":
-        return Kinematics(axis=0 if m.axis == "x" else 1, omega=m.omega,
-                          amplitudes=[m.amplitude], phases=[0.0], ramp_time=m.ramp)
-    return Kinematics()
+        return Kinematics(axis={"x": 0, "y": 1, "roll": Kinematics.ROLL}[m.axis], omega=m.omega,
+                          amplitudes=[m.amplitude], phases=[0.0], ramp_time=m.ramp, centre=c)
+    return Kinematics(centre=c)
+
+
+def boundary_kinematics(b) -> Kinematics:
+    """Kinematics of a configured boundary, its reference point at its rectangle's centre."""
+    return from_config(b.motion, (0.5 * (b.x[0] + b.x[1]), 0.5 * (b.y[0] + b.y[1])))
 
 
 def kinematics(m: Motion, t: float):
@@ -84,8 +133,7 @@ class Motions:
     def apply(self, parts: Particles, t: float) -> None:
         for tag, kin in self.motions.items():
             sel = parts.tag == tag
-            d, v, a = kin(t)
-            parts.x[sel] = parts.x0[sel] + d[0]
-            parts.y[sel] = parts.y0[sel] + d[1]
-            parts.u[sel] = v[0]; parts.v[sel] = v[1]
-            parts.bax[sel] = a[0]; parts.bay[sel] = a[1]
+            x, y, u, v, ax, ay = kin.rigid(parts.x0[sel], parts.y0[sel], t)
+            parts.x[sel] = x; parts.y[sel] = y
+            parts.u[sel] = u; parts.v[sel] = v
+            parts.bax[sel] = ax; parts.bay[sel] = ay

@@ -74,17 +74,27 @@ class Observers:
             self.fields.update(SERIES)
         self.tags: list[str] = []
         self.moving: dict[str, object] = {}
+        self.bodies: dict[str, object] = {}
         if case.probes.boundary_forces:
             from .scene import build_tag_names
             names = build_tag_names(case)
             self.tags = [t for t, is_boundary in names if is_boundary]
             if scene is not None:
                 self.moving = {names[k][0]: kin for k, kin in scene.motions.items()}
+            from .motion import boundary_kinematics
+            self.bodies = {b.name: self.moving.get(b.name, boundary_kinematics(b))
+                           for b in case.boundaries}
             for t in self.tags:
                 for part, what in (("pressure", "pressure"), ("viscous", "viscous")):
                     for ax in "xy":
                         self.fields[f"force_{part}_{ax}_{t}"] = (
                             "N m-1", f"{ax} force per unit length of the fluid on '{t}', {what} part")
+                    if t in self.bodies:
+                        c = self.bodies[t].centre
+                        self.fields[f"moment_{part}_{t}"] = (
+                            "N", f"moment per unit length of the fluid on '{t}' about its reference "
+                                 f"point (at rest ({c[0]:g}, {c[1]:g}) m, moving with it), "
+                                 f"counter-clockwise positive, {what} part")
                 if t in self.moving:
                     self.fields[f"power_{t}"] = (
                         "W m-1", f"power per unit length the moving '{t}' gives the fluid, "
@@ -135,9 +145,15 @@ class Observers:
                 row[f"force_pressure_y_{t}"] = float(f["py"][sel].sum())
                 row[f"force_viscous_x_{t}"] = float(f["vx"][sel].sum())
                 row[f"force_viscous_y_{t}"] = float(f["vy"][sel].sum())
+                mz = 0.0
+                if t in self.bodies:
+                    xc, yc = self.bodies[t].reference(state.t)
+                    rx, ry = p.x[sel] - xc, p.y[sel] - yc
+                    for part, a, b in (("pressure", "px", "py"), ("viscous", "vx", "vy")):
+                        row[f"moment_{part}_{t}"] = float((rx * f[b][sel] - ry * f[a][sel]).sum())
+                        mz += row[f"moment_{part}_{t}"]
                 if t in self.moving:
-                    V = self.moving[t](state.t)[1]
                     fx = row[f"force_pressure_x_{t}"] + row[f"force_viscous_x_{t}"]
                     fy = row[f"force_pressure_y_{t}"] + row[f"force_viscous_y_{t}"]
-                    row[f"power_{t}"] = -(fx * V[0] + fy * V[1])
+                    row[f"power_{t}"] = self.moving[t].power(fx, fy, mz, state.t)
         return row

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .config import Case
-from .motion import from_config
+from .motion import boundary_kinematics
 from .neighbours import Grid
 from .particles import BOUNDARY, FLUID, Particles
 from .terms.eos import tait_density
@@ -172,7 +172,7 @@ def build_scene(case: Case) -> Scene:
             x, y = x[keep], y[keep]
         tag_names.append(b.name)
         if b.motion.type != "fixed":
-            motions[len(tag_names) - 1] = from_config(b.motion)
+            motions[len(tag_names) - 1] = boundary_kinematics(b)
         xs.append(x); ys.append(y); kinds.append(np.full(x.size, BOUNDARY))
         tags.append(np.full(x.size, len(tag_names) - 1)); rhos.append(np.full(x.size, rho0))
 

@@ -32,11 +32,15 @@ def test_body_at_rest_feels_its_buoyancy(tmp_path):
     half = s.sizes["row"] // 2
     fy = (s["force_pressure_y_body"].values + s["force_viscous_y_body"].values)[half:]
     fx = (s["force_pressure_x_body"].values + s["force_viscous_x_body"].values)[half:]
+    mz = (s["moment_pressure_body"].values + s["moment_viscous_body"].values)[half:]
     r.close()
     buoyancy = 1000.0 * 9.81 * 0.4 * 0.2  # B = 0.4 m, T = 0.2 m below y = 0.6 m
     assert fy.mean() == pytest.approx(buoyancy, rel=0.01)  # upward: positive
     assert abs(fx.mean()) < 1e-3 * buoyancy
     assert np.std(fy) < 0.01 * buoyancy
+    # about the body's centre (1.0, 0.6), on its symmetry line: the buoyancy and the side
+    # pressures have no moment
+    assert abs(mz.mean()) < 1e-3 * buoyancy * 0.4
 
 
 def test_coarse_sway_run_gives_coefficients_beside_the_reference(tmp_path):

@@ -61,39 +61,48 @@ def is_still_water(case) -> bool:
 
 
 def _solids(case, t):
-    """Half-planes and shapes fluid may not enter at time t: (kind, params)."""
-    from ..motion import kinematics
+    """Half-planes and shapes fluid may not enter at time t: (kind, params, rotation), the
+    rotation (centre, angle) of a rolling body, its params at rest."""
+    from ..motion import boundary_kinematics
     from ..scene import resolve_wavemaker
     L = case.domain.length
     out = []
     if "left" in case.domain.walls:
-        out.append(("box", (-np.inf, 0.0, -np.inf, np.inf)))
+        out.append(("box", (-np.inf, 0.0, -np.inf, np.inf), None))
     if "right" in case.domain.walls:
-        out.append(("box", (L, np.inf, -np.inf, np.inf)))
+        out.append(("box", (L, np.inf, -np.inf, np.inf), None))
     if "bottom" in case.domain.walls:
-        out.append(("box", (-np.inf, np.inf, -np.inf, 0.0)))
+        out.append(("box", (-np.inf, np.inf, -np.inf, 0.0), None))
     for b in case.boundaries:
-        d = kinematics(b.motion, t)[0] if b.motion.type != "fixed" else np.zeros(2)
+        kin = boundary_kinematics(b)
+        d = kin(t)[0] if b.motion.type != "fixed" else np.zeros(2)
+        rot = (kin.centre, kin.series(t)[0]) if kin.rolls else None
         if b.shape == "circle":
             out.append(("circle", (0.5 * (b.x[0] + b.x[1]) + d[0], 0.5 * (b.y[0] + b.y[1]) + d[1],
-                                   0.5 * (b.x[1] - b.x[0]))))
+                                   0.5 * (b.x[1] - b.x[0])), rot))
         else:
-            out.append(("box", (b.x[0] + d[0], b.x[1] + d[0], b.y[0] + d[1], b.y[1] + d[1])))
+            out.append(("box", (b.x[0] + d[0], b.x[1] + d[0], b.y[0] + d[1], b.y[1] + d[1]), rot))
     wm = resolve_wavemaker(case)
     if wm is not None:
-        out.append(("box", (-np.inf, wm.x + wm.kinematics()(t)[0][0], -np.inf, np.inf)))
+        out.append(("box", (-np.inf, wm.x + wm.kinematics()(t)[0][0], -np.inf, np.inf), None))
     return out
 
 
 def _inside(x, y, solids, tol):
     hit = np.zeros(x.size, bool)
-    for kind, s in solids:
+    for kind, s, rot in solids:
+        px, py = x, y
+        if rot is not None:  # back to the body's frame at rest: rotate by -theta about c
+            (xc, yc), th = rot
+            c, sn = np.cos(th), np.sin(th)
+            px = xc + c * (x - xc) + sn * (y - yc)
+            py = yc - sn * (x - xc) + c * (y - yc)
         if kind == "box":
-            x0, x1, y0, y1 = s
-            hit |= (x > x0 + tol) & (x < x1 - tol) & (y > y0 + tol) & (y < y1 - tol)
+            a0, a1, b0, b1 = s
+            hit |= (px > a0 + tol) & (px < a1 - tol) & (py > b0 + tol) & (py < b1 - tol)
         else:
             xc, yc, R = s
-            hit |= np.hypot(x - xc, y - yc) < R - tol
+            hit |= np.hypot(px - xc, py - yc) < R - tol
     return hit
 
 
@@ -102,8 +111,9 @@ def _surface_spread(x, y, case) -> float:
     keep = (x > w) & (x < L - w)
     if not keep.any():
         return 0.0
-    col = np.floor((x[keep] - w) / w).astype(np.int64)
-    top = np.full(col.max() + 1, -np.inf)
+    nb = max(int((L - 2 * w) // w), 1)  # equal bins at least 2h wide: none without a top
+    col = np.minimum(((x[keep] - w) / ((L - 2 * w) / nb)).astype(np.int64), nb - 1)
+    top = np.full(nb, -np.inf)
     np.maximum.at(top, col, y[keep])
     top = top[np.isfinite(top)]
     return float(top.max() - top.min())

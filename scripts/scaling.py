@@ -1,0 +1,158 @@
+"""Scaling and memory: time per particle-step and peak memory per particle from about 1e4 to
+1e6 particles, both solvers, on the dam break (column and walls; dx chosen for the count).
+
+Each size runs in its own process so its peak memory (ru_maxrss) is its own; the memory per
+particle is (peak - the process's footprint before the scene is built) / particles. The first
+step (JIT, first AMG hierarchy) is left out of the timing; the next --steps steps are timed
+with the solver's per-phase timers. The column is at rest during the timed steps (the start
+of the dam break), so ISPH's CG iterations are those of a fluid starting to move.
+
+    python scripts/scaling.py [--sizes 1e4,3e4,1e5,3e5,1e6] [--steps 40]
+
+Writes docs/validation/scaling.{md,json} and scaling.png.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+DOC = ROOT / "docs" / "validation"
+
+
+def dx_for(n: float) -> float:
+    """dx giving about n particles in the dam break: 2 m^2 of fluid and three wall layers
+    along 4 m of bottom and two 3 m sides: 2 / dx^2 + 30 / dx = n."""
+    return (30 + math.sqrt(900 + 8 * n)) / (2 * n)
+
+
+def one(scheme: str, n: float, steps: int) -> dict:
+    from sphsim.config import load_case
+    from sphsim.simulation import Simulation
+
+    base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    dx = dx_for(n)
+    with tempfile.TemporaryDirectory() as tmp:
+        case = load_case(ROOT / "cases" / "dam_break.yaml", [
+            f"solver.dx={dx:.6g}", f"solver.scheme={scheme}", f"output.path={tmp}/s.nc",
+            "output.snapshot_interval=1e9", "output.series_interval=1e9", "solver.end_time=1e9",
+            "probes.boundary_forces=false", "probes.surge_front=false"])
+        t0 = time.perf_counter()
+        sim = Simulation(case, overwrite=True)
+        build = time.perf_counter() - t0
+        st = sim.state
+        sv = sim.solver
+        sv.prepare(st)
+        st.dt = sv.stable_dt(st.particles, case.solver)
+        t0 = time.perf_counter()
+        sv.step(st, st.dt)
+        first = time.perf_counter() - t0
+        for k in sv.timers:
+            sv.timers[k] = 0.0
+        its = []
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            dt = st.dt
+            sv.step(st, dt)
+            st.dt = min(sv.stable_dt(st.particles, case.solver), 1.1 * dt)
+            if scheme == "isph":
+                its.append(sv.pressure.stats["iterations"])
+        wall = time.perf_counter() - t0
+    npart = st.particles.n
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    row = {"scheme": scheme, "target": n, "dx": dx, "particles": npart, "steps": steps,
+           "wall_s": wall, "us_per_particle_step": 1e6 * wall / (npart * steps),
+           "first_step_s": first, "build_s": build, "peak_rss_mb": peak, "base_rss_mb": base,
+           "bytes_per_particle": (peak - base) * 1024 * 1024 / npart,
+           "phases": {k: v / wall for k, v in sv.timers.items()}}
+    if its:
+        row["cg_iterations_mean"] = sum(its) / len(its)
+    return row
+
+
+def write(rows, argv):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    (DOC / "scaling.json").write_text(json.dumps(rows, indent=1))
+    lines = ["# Scaling and memory", "",
+             f"Made by `python scripts/scaling.py {' '.join(argv)}` on the project's 2-core "
+             "machine (numba on 2 threads). Dam break at rest for the timed steps; time per "
+             "particle-step over the timed steps (first step apart); memory per particle = "
+             "(peak RSS - RSS before the scene) / particles.", "",
+             "| scheme | particles | dx [m] | steps | wall [s] | us / particle-step | "
+             "first step [s] | scene build [s] | peak MB | bytes / particle | phases |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        ph = ", ".join(f"{k} {100 * v:.0f}%" for k, v in r["phases"].items())
+        if "cg_iterations_mean" in r:
+            ph += f"; CG {r['cg_iterations_mean']:.1f} its/step"
+        lines.append(f"| {r['scheme']} | {r['particles']} | {r['dx']:.4g} | {r['steps']} | "
+                     f"{r['wall_s']:.2f} | {r['us_per_particle_step']:.3g} | "
+                     f"{r['first_step_s']:.2f} | {r['build_s']:.2f} | {r['peak_rss_mb']:.0f} | "
+                     f"{r['bytes_per_particle']:.0f} | {ph} |")
+    fig, ax = plt.subplots(1, 2, figsize=(10, 3.8))
+    for s, mk in (("wcsph", "o-"), ("isph", "s--")):
+        sub = sorted([r for r in rows if r["scheme"] == s], key=lambda r: r["particles"])
+        if not sub:
+            continue
+        n = [r["particles"] for r in sub]
+        ax[0].semilogx(n, [r["us_per_particle_step"] for r in sub], mk, label=s)
+        ax[1].semilogx(n, [r["bytes_per_particle"] for r in sub], mk, label=s)
+    ax[0].set_ylabel("us per particle-step")
+    ax[1].set_ylabel("bytes per particle (peak)")
+    for a in ax:
+        a.set_xlabel("particles")
+        a.grid(alpha=0.3, which="both")
+        a.legend()
+        a.set_ylim(bottom=0)
+    fig.tight_layout()
+    fig.savefig(DOC / "scaling.png", dpi=110)
+    plt.close(fig)
+    (DOC / "scaling.md").write_text("\n".join(lines) + "\n\n![scaling](scaling.png)\n")
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--sizes", default="1e4,3e4,1e5,3e5,1e6")
+    ap.add_argument("--steps", type=int, default=40)
+    ap.add_argument("--schemes", default="wcsph,isph")
+    ap.add_argument("--one", help=argparse.SUPPRESS)
+    a = ap.parse_args(argv)
+    if a.one:
+        s, n = a.one.split(":")
+        print("ROW " + json.dumps(one(s, float(n), a.steps)), flush=True)
+        return 0
+    store = DOC / "scaling.json"
+    rows = json.loads(store.read_text()) if store.exists() else []
+    for s in a.schemes.split(","):
+        for n in (float(v) for v in a.sizes.split(",")):
+            print(f"running {s} {n:g}", flush=True)
+            p = subprocess.run([sys.executable, __file__, "--one", f"{s}:{n}", "--steps",
+                                str(a.steps)], capture_output=True, text=True)
+            got = [ln[4:] for ln in p.stdout.splitlines() if ln.startswith("ROW ")]
+            if p.returncode != 0 or not got:
+                print(f"  failed (exit {p.returncode}): {p.stderr[-2000:]}", flush=True)
+                continue
+            row = json.loads(got[0])
+            rows = [r for r in rows if (r["scheme"], r["target"]) != (s, n)] + [row]
+            rows.sort(key=lambda r: (r["scheme"] != "wcsph", r["particles"]))
+            write(rows, argv)
+            print(f"  {row['particles']} particles: {row['us_per_particle_step']:.3g} us/particle-"
+                  f"step, {row['bytes_per_particle']:.0f} B/particle", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

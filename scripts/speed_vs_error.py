@@ -1,0 +1,246 @@
+"""Speed against error: each reference case at three resolutions with both solvers.
+
+For every run: error against the reference, particles, steps, wall time (run loop, JIT and
+set-up apart, and the whole process), wall time per simulated second, particle-steps per
+second and peak memory (the run's own process: each run is a child process). Writes
+docs/validation/speed_vs_error.{md,csv,json} and speed_vs_error.png (error against wall time
+per simulated second, one line per solver, one panel per case) with the observed convergence
+order (slope of log error against log dx).
+
+    python scripts/speed_vs_error.py [--only CASE ...] [--again]
+
+Rows already in the JSON file are not re-run (so a session that ends mid-study keeps its
+rows); runs go cheapest first.
+
+Errors:
+- hydrostatic: |p / rho g (H - y) - 1| of the bottom particles over the second half of 2 s;
+- dam break: the largest relative error of the surge front against Martin & Moyce (1952);
+- wave tank (8 s, gauges up to 1.5 wave lengths with full steady windows): |H / H_Biesel - 1|
+  at the first gauge two depths from the paddle, and the decay per wave length beside it;
+- sway of the B/T = 2 rectangle at omega' = 0.75 and 1.25: the mean over the two frequencies
+  of |b22' / b22'_potential - 1| (a22' errors beside it; a22' is small and its cycle-to-cycle
+  scatter is of the order of its value at the coarse dx).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+DOC = ROOT / "docs" / "validation"
+WAVE = ["solver.end_time=8.0", "output.snapshot_interval=1.0",
+        "probes.gauges=[1.1,1.855,2.61,3.365]", "probes.points=[[2.61,0.35]]"]
+STUDY = {
+    "hydrostatic": ("hydrostatic.yaml", [0.05, 0.025, 0.0125], ["solver.end_time=2.0"]),
+    "dam_break": ("dam_break.yaml", [0.04, 0.02, 0.01], []),
+    "wave_tank": ("wave_tank.yaml", [0.04, 0.02, 0.01], WAVE),
+    "sway_0.75": ("sway_rectangle.yaml", [0.04, 0.02], ["sway.omega_prime=0.75",
+                                                         "output.snapshot_interval=1.0"]),
+    "sway_1.25": ("sway_rectangle.yaml", [0.04, 0.02], ["sway.omega_prime=1.25",
+                                                         "output.snapshot_interval=1.0"]),
+}
+SCHEMES = ("wcsph", "isph")
+
+
+def one(spec: dict) -> dict:
+    """Run one case in this process and return its row (called in a child process)."""
+    from sphsim.config import load_case
+    from sphsim.post.dam_break import front_comparison
+    from sphsim.post.hydrostatic import hydrostatic_comparison
+    from sphsim.post.result import open_result
+    from sphsim.post.waves import wave_analysis
+    from sphsim.post.coefficients import sway_analysis
+    from sphsim.simulation import Simulation
+
+    out = Path(spec["out"])
+    case = load_case(ROOT / "cases" / spec["file"], spec["sets"])
+    t0 = time.perf_counter()
+    sim = Simulation(case, overwrite=True)
+    res = sim.run()
+    wall = time.perf_counter() - t0
+    row = {k: spec[k] for k in ("case", "scheme", "dx")}
+    row.update(status=res.status, particles=res.n_particles, fluid=res.n_fluid, steps=res.steps,
+               t=res.t, loop_s=res.wall, process_wall_s=wall, startup_s=res.startup,
+               wall_per_sim_s=res.wall / res.t, particle_steps_per_s=res.n_particles * res.steps
+               / res.wall, peak_rss_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+    r = open_result(out)
+    try:
+        if spec["case"] == "hydrostatic":
+            hc = hydrostatic_comparison(r)
+            row["error"] = abs(hc["particle_bottom_pressure_ratio"] - 1)
+            row["detail"] = f"bottom p ratio {hc['particle_bottom_pressure_ratio']:.4f}"
+        elif spec["case"] == "dam_break":
+            fc = front_comparison(r)
+            row["error"] = fc["max_abs_relative_error"]
+            row["detail"] = (f"front max err {100 * fc['max_abs_relative_error']:.1f}% "
+                             f"(gate-shifted {100 * fc['max_abs_relative_error_gate_shifted']:.1f}%)")
+        elif spec["case"] == "wave_tank":
+            wa = wave_analysis(r)
+            fg = wa.get("first_gauge")
+            row["error"] = abs(fg["H_error"]) if fg else float("nan")
+            row["H_error"] = fg["H_error"] if fg else float("nan")
+            row["decay_per_wavelength"] = wa.get("decay_per_wavelength", float("nan"))
+            row["detail"] = (f"H/dx {wa['H_over_dx']:.2g}; first gauge {100 * row['H_error']:+.1f}%; "
+                             f"decay {100 * row['decay_per_wavelength']:.1f}%/L over "
+                             f"{wa.get('decay_span_wavelengths', float('nan')):.2g} L")
+        else:
+            s = sway_analysis(r)[0]
+            row["a_prime"], row["b_prime"] = s["a_prime"], s["b_prime"]
+            row["a_prime_potential"] = s["a_prime_potential"]
+            row["b_prime_potential"] = s["b_prime_potential"]
+            row["error"] = abs(s["b_prime"] / s["b_prime_potential"] - 1)
+            row["detail"] = (f"a' {s['a_prime']:.3f} (pot {s['a_prime_potential']:.3f}), b' "
+                             f"{s['b_prime']:.3f} (pot {s['b_prime_potential']:.3f})")
+    finally:
+        r.close()
+    return row
+
+
+def plan(only):
+    runs = []
+    for name, (file, dxs, sets) in STUDY.items():
+        if only and name not in only:
+            continue
+        for scheme in SCHEMES:
+            for dx in dxs:
+                runs.append({"case": name, "file": file, "scheme": scheme, "dx": dx,
+                             "sets": sets + [f"solver.dx={dx}", f"solver.scheme={scheme}"]})
+    cost = {"hydrostatic": 0, "dam_break": 2, "sway_0.75": 3, "sway_1.25": 3, "wave_tank": 4}
+    runs.sort(key=lambda r: (-math.log(r["dx"]) * 3 + cost[r["case"]], r["scheme"]))
+    return runs
+
+
+def order_of(rows):
+    """Observed order p in error ~ dx^p, least squares over the resolutions of one line."""
+    pts = [(r["dx"], r["error"]) for r in rows if r.get("error", 0) > 0
+           and math.isfinite(r.get("error", float("nan")))]
+    if len(pts) < 2:
+        return float("nan")
+    import numpy as np
+    x = np.log([p[0] for p in pts])
+    y = np.log([p[1] for p in pts])
+    return float(np.polyfit(x, y, 1)[0])
+
+
+def write(rows, argv):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    keys = ["case", "scheme", "dx", "status", "particles", "steps", "t", "loop_s",
+            "process_wall_s", "wall_per_sim_s", "particle_steps_per_s", "peak_rss_mb", "error",
+            "detail"]
+    with open(DOC / "speed_vs_error.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
+    (DOC / "speed_vs_error.json").write_text(json.dumps(rows, indent=1))
+    lines = ["# Speed against error", "",
+             f"Made by `python scripts/speed_vs_error.py {' '.join(argv)}` on the project's "
+             "2-core machine (numba on 2 threads, one run at a time; no other heavy job ran "
+             "during the study unless noted). Wall time is the run loop's (JIT and set-up "
+             "apart); peak memory is the run's own process. Errors as defined in the script's "
+             "docstring.", "",
+             "| case | scheme | dx [m] | particles | steps | wall [s] | wall / simulated s | "
+             "particle-steps/s | peak MB | error | detail |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['case']} | {r['scheme']} | {r['dx']:g} | {r['particles']} | "
+                     f"{r['steps']} | {r['loop_s']:.1f} | {r['wall_per_sim_s']:.2f} | "
+                     f"{r['particle_steps_per_s']:.3g} | {r['peak_rss_mb']:.0f} | "
+                     f"{100 * r['error']:.2f}% | {r['detail']} |")
+    lines += ["", "## Observed convergence order (error ~ dx^p) and cost ratio", "",
+              "| case | scheme | p | resolutions | ISPH / WCSPH wall per simulated s (same dx) |",
+              "|---|---|---|---|---|"]
+    cases = list(dict.fromkeys(r["case"] for r in rows))
+    for c in cases:
+        for s in SCHEMES:
+            sub = sorted([r for r in rows if r["case"] == c and r["scheme"] == s],
+                         key=lambda r: -r["dx"])
+            if not sub:
+                continue
+            ratio = ""
+            if s == "isph":
+                pairs = []
+                for r in sub:
+                    w = [q for q in rows if q["case"] == c and q["scheme"] == "wcsph"
+                         and q["dx"] == r["dx"]]
+                    if w:
+                        pairs.append(f"dx {r['dx']:g}: {r['wall_per_sim_s'] / w[0]['wall_per_sim_s']:.2f}")
+                ratio = ", ".join(pairs)
+            lines.append(f"| {c} | {s} | {order_of(sub):.2f} | {len(sub)} | {ratio} |")
+    n = len(cases)
+    fig, axes = plt.subplots(1, max(n, 1), figsize=(4 * max(n, 1), 3.6), squeeze=False)
+    for ax, c in zip(axes[0], cases):
+        for s, mk in zip(SCHEMES, ("o-", "s--")):
+            sub = sorted([r for r in rows if r["case"] == c and r["scheme"] == s],
+                         key=lambda r: r["wall_per_sim_s"])
+            sub = [r for r in sub if r["error"] > 0 and math.isfinite(r["error"])]
+            if not sub:
+                continue
+            ax.loglog([r["wall_per_sim_s"] for r in sub], [r["error"] for r in sub], mk, label=s)
+            for r in sub:
+                ax.annotate(f"{r['dx']:g}", (r["wall_per_sim_s"], r["error"]), fontsize=7,
+                            textcoords="offset points", xytext=(3, 3))
+        ax.set_title(c)
+        ax.set_xlabel("wall s per simulated s")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=8)
+    axes[0][0].set_ylabel("error (relative)")
+    fig.tight_layout()
+    fig.savefig(DOC / "speed_vs_error.png", dpi=110)
+    plt.close(fig)
+    (DOC / "speed_vs_error.md").write_text("\n".join(lines) + "\n\n![error against cost]"
+                                           "(speed_vs_error.png)\n")
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--only", nargs="*")
+    ap.add_argument("--again", action="store_true")
+    ap.add_argument("--one", help=argparse.SUPPRESS)
+    ap.add_argument("--work", default=str(ROOT / "out" / "speed_vs_error"))
+    a = ap.parse_args(argv)
+    if a.one:
+        print("ROW " + json.dumps(one(json.loads(a.one))), flush=True)
+        return 0
+    work = Path(a.work)
+    work.mkdir(parents=True, exist_ok=True)
+    store = DOC / "speed_vs_error.json"
+    rows = json.loads(store.read_text()) if store.exists() else []
+    for spec in plan(a.only):
+        key = (spec["case"], spec["scheme"], spec["dx"])
+        if not a.again and any((r["case"], r["scheme"], r["dx"]) == key for r in rows):
+            continue
+        spec["out"] = str(work / f"{spec['case']}_{spec['scheme']}_{spec['dx']:g}.nc")
+        spec["sets"] = spec["sets"] + [f"output.path={spec['out']}"]
+        print(f"running {key}", flush=True)
+        p = subprocess.run([sys.executable, __file__, "--one", json.dumps(spec)],
+                           capture_output=True, text=True)
+        got = [ln[4:] for ln in p.stdout.splitlines() if ln.startswith("ROW ")]
+        if p.returncode != 0 or not got:
+            print(f"  failed (exit {p.returncode}): {p.stderr[-2000:]}", flush=True)
+            continue
+        row = json.loads(got[0])
+        rows = [r for r in rows if (r["case"], r["scheme"], r["dx"]) != key] + [row]
+        order = {n: k for k, n in enumerate(STUDY)}
+        rows.sort(key=lambda r: (order.get(r["case"], 99), r["scheme"], -r["dx"]))
+        write(rows, argv)
+        print(f"  {row['status']}: error {row['error']:.4g}, {row['loop_s']:.1f} s, "
+              f"{row['peak_rss_mb']:.0f} MB", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -695,10 +695,6 @@ def check_geometry(case: Case, *, source: str = "<case>", lines: dict | None = N
         if b.x[0] < -1e-12 or b.x[1] > L + 1e-12 or b.y[0] < -1e-12 or b.y[1] > H + 1e-12:
             fail(("fluid", i), f"fluid block {b.name!r} x={list(b.x)} y={list(b.y)} lies outside "
                  f"the tank [0, {L}] x [0, {H}]")
-        if min(b.x[1] - b.x[0], b.y[1] - b.y[0]) < MIN_BLOCK_CELLS * dx - 1e-9 * dx:
-            fail(("fluid", i), f"fluid block {b.name!r} is {min(b.x[1] - b.x[0], b.y[1] - b.y[0]):g} m "
-                 f"thin: fewer than {MIN_BLOCK_CELLS} particle spacings dx={dx} (a kernel "
-                 "support of 2h = 2.6 dx would not fit inside it); refine dx")
     for i, b in enumerate(case.boundaries):
         if b.x[0] < -3 * dx or b.x[1] > L + 3 * dx or b.y[0] < -3 * dx or b.y[1] > H:
             fail(("boundaries", i), f"boundary {b.name!r} x={list(b.x)} y={list(b.y)} lies outside "
@@ -712,6 +708,11 @@ def check_geometry(case: Case, *, source: str = "<case>", lines: dict | None = N
              f"[{DX_RANGE[0]:g}, {DX_RANGE[1]:g}] m")
     if dx > min(L, H) / 4:
         fail(("solver", "dx"), f"dx={dx} is too coarse for a {L} x {H} tank (need dx <= {min(L, H) / 4})")
+    for i, b in enumerate(case.fluid):
+        if min(b.x[1] - b.x[0], b.y[1] - b.y[0]) < MIN_BLOCK_CELLS * dx - 1e-9 * dx:
+            fail(("fluid", i), f"fluid block {b.name!r} is {min(b.x[1] - b.x[0], b.y[1] - b.y[0]):g} m "
+                 f"thin: fewer than {MIN_BLOCK_CELLS} particle spacings dx={dx} (a kernel "
+                 "support of 2h = 2.6 dx would not fit inside it); refine dx")
     # divisions, not dx**2: a tiny dx squared underflows to 0 (division by zero), a huge one
     # overflows (OverflowError); quotients just become inf
     n_est = sum((b.x[1] - b.x[0]) * (b.y[1] - b.y[0]) for b in case.fluid) / dx / dx

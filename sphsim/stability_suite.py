@@ -58,6 +58,15 @@ HARD_CASES = [
              STEEP + ["solver.dx=0.02", "solver.end_time=30", "output.snapshot_interval=1"],
              STEEP + COARSE_TANK + ["solver.dx=0.04", "solver.end_time=6",
                                     "output.snapshot_interval=1"]),
+    HardCase("steep_waves_di", "the steep waves with ISPH's density-invariant source at weight "
+             "1 beside the divergence-free one", "wave_tank.yaml",
+             STEEP + ["solver.dx=0.02", "solver.end_time=30", "output.snapshot_interval=1",
+                      "solver.isph.density_invariant=1.0"],
+             STEEP + COARSE_TANK + ["solver.dx=0.04", "solver.end_time=6",
+                                    "output.snapshot_interval=1", "solver.isph.density_invariant=1.0"],
+             schemes=("isph",),
+             note="with the divergence-free source alone the fluid's volume drifts in these "
+                  "waves (mean particle height up 0.4 dx in 12 s)"),
     HardCase("short_waves", "waves at the high end of the sweep, kh = 3 (T = 0.82 s, H/L = "
              "0.04), 20 periods", "wave_tank.yaml",
              SHORT + ["solver.dx=0.02", "solver.end_time=16.4", "output.snapshot_interval=1"],
@@ -78,6 +87,12 @@ HARD_CASES = [
     HardCase("coarsest_waves", "wave tank at the coarsest dx its wave height accepts (dx = H)",
              "wave_tank.yaml", COARSE_TANK + ["solver.dx=0.05", "solver.end_time=5"],
              COARSE_TANK + ["solver.dx=0.05", "solver.end_time=5"], expect="stable_or_caught"),
+    HardCase("coarsest_still_water", "still water at the coarsest dx the case accepts (depth "
+             "/ 4), 45 s", "hydrostatic.yaml", ["solver.dx=0.125", "solver.end_time=45"],
+             ["solver.dx=0.125", "solver.end_time=45"], expect="stable_or_caught"),
+    HardCase("coarsest_sway", "sway of the rectangle at the coarsest dx the sway block accepts "
+             "(T / 2)", "sway_rectangle.yaml", ["sway.draft_cells=2"] + SWAY_OUT,
+             ["sway.draft_cells=2", "sway.cycles=2"] + SWAY_OUT, expect="stable_or_caught"),
     HardCase("dt_refused", "WCSPH with solver.dt fixed at 5x the acoustic limit: refused",
              "dam_break.yaml", ["solver.dx=0.04", "solver.dt=0.0015"],
              ["solver.dx=0.04", "solver.dt=0.0015"], expect="refused", schemes=("wcsph",)),

@@ -14,8 +14,12 @@ Deep-water radiated waves have length L = 2 pi g / omega^2 and group speed c_g =
 - the window of postprocess (sphsim/post/coefficients.py) starts one period after the ramp and
   ends when waves reflected from the end walls could be back, 2 (side + layer) / c_g, which
   this sizing puts after the end of the run.
-Keys the case gives itself (domain, fluid, boundaries, damping, solver.dx, solver.end_time)
-are kept as given.
+- ISPH (when the case picks it): the density-invariant source at weight 1 beside the
+  divergence-free one (solver.isph.density_invariant), which holds the volume of the fluid
+  next to the moving body: with the divergence-free source alone the mean lift fell from 0.98
+  to 0.75 of the buoyancy over eight periods at dx = T / 10 (omega' = 1); with it, 0.976-0.985.
+Keys the case gives itself (domain, fluid, boundaries, damping, solver.dx, solver.end_time,
+solver.isph.density_invariant) are kept as given.
 """
 
 from __future__ import annotations
@@ -97,6 +101,9 @@ def expand_sway(data: dict) -> dict:
     if isinstance(solver, dict):
         solver.setdefault("dx", s["dx"])
         solver.setdefault("end_time", s["end_time"])
+        isph = solver.setdefault("isph", {})
+        if isinstance(isph, dict):
+            isph.setdefault("density_invariant", 1.0)
     probes = out.setdefault("probes", {})
     if isinstance(probes, dict):
         probes.setdefault("boundary_forces", True)

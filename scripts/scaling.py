@@ -101,6 +101,15 @@ def write(rows, argv):
                      f"{r['wall_s']:.2f} | {r['us_per_particle_step']:.3g} | "
                      f"{r['first_step_s']:.2f} | {r['build_s']:.2f} | {r['peak_rss_mb']:.0f} | "
                      f"{r['bytes_per_particle']:.0f} | {ph} |")
+    lines += ["", "Marginal memory between consecutive sizes (the fixed footprint of the JIT-"
+              "compiled code and libraries apart): "]
+    for s in ("wcsph", "isph"):
+        sub = sorted([r for r in rows if r["scheme"] == s], key=lambda r: r["particles"])
+        marg = [f"{a['particles']:,}-{b['particles']:,}: "
+                f"{(b['peak_rss_mb'] - a['peak_rss_mb']) * 2**20 / (b['particles'] - a['particles']):.0f}"
+                for a, b in zip(sub, sub[1:])]
+        if marg:
+            lines.append(f"- {s}: " + "; ".join(marg) + " bytes per particle")
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.8))
     for s, mk in (("wcsph", "o-"), ("isph", "s--")):
         sub = sorted([r for r in rows if r["scheme"] == s], key=lambda r: r["particles"])
@@ -129,6 +138,8 @@ def main(argv=None):
     ap.add_argument("--steps", type=int, default=40)
     ap.add_argument("--schemes", default="wcsph,isph")
     ap.add_argument("--one", help=argparse.SUPPRESS)
+    ap.add_argument("--report", help="only rewrite the table from the JSON rows, with this as "
+                                     "the command line that made them")
     a = ap.parse_args(argv)
     if a.one:
         s, n = a.one.split(":")
@@ -136,6 +147,9 @@ def main(argv=None):
         return 0
     store = DOC / "scaling.json"
     rows = json.loads(store.read_text()) if store.exists() else []
+    if a.report:
+        write(rows, a.report.split())
+        return 0
     for s in a.schemes.split(","):
         for n in (float(v) for v in a.sizes.split(",")):
             print(f"running {s} {n:g}", flush=True)

@@ -73,6 +73,8 @@ def one(spec: dict) -> dict:
                t=res.t, loop_s=res.wall, process_wall_s=wall, startup_s=res.startup,
                wall_per_sim_s=res.wall / res.t, particle_steps_per_s=res.n_particles * res.steps
                / res.wall, peak_rss_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+    if res.diagnosis is not None:
+        row["diagnosis"] = res.diagnosis.what
     r = open_result(out)
     try:
         if spec["case"] == "hydrostatic":
@@ -103,6 +105,8 @@ def one(spec: dict) -> dict:
                              f"{s['b_prime']:.3f} (pot {s['b_prime_potential']:.3f})")
     finally:
         r.close()
+    if "diagnosis" in row:
+        row["detail"] = f"stopped at t = {res.t:.3g} s: {row['diagnosis']}; " + row["detail"]
     return row
 
 
@@ -123,6 +127,7 @@ def plan(only):
 def order_of(rows):
     """Observed order p in error ~ dx^p, least squares over the resolutions of one line."""
     pts = [(r["dx"], r["error"]) for r in rows if r.get("error", 0) > 0
+           and r.get("status") == "finished"
            and math.isfinite(r.get("error", float("nan")))]
     if len(pts) < 2:
         return float("nan")
@@ -158,7 +163,8 @@ def write(rows, argv):
         lines.append(f"| {r['case']} | {r['scheme']} | {r['dx']:g} | {r['particles']} | "
                      f"{r['steps']} | {r['loop_s']:.1f} | {r['wall_per_sim_s']:.2f} | "
                      f"{r['particle_steps_per_s']:.3g} | {r['peak_rss_mb']:.0f} | "
-                     f"{100 * r['error']:.2f}% | {r['detail']} |")
+                     f"{100 * r['error']:.2f}% | {r['detail']} |" if r["status"] == "finished"
+                     else f"{r['status']} | {r['detail']} |")
     lines += ["", "## Observed convergence order (error ~ dx^p) and cost ratio", "",
               "| case | scheme | p | resolutions | ISPH / WCSPH wall per simulated s (same dx) |",
               "|---|---|---|---|---|"]
@@ -185,7 +191,8 @@ def write(rows, argv):
         for s, mk in zip(SCHEMES, ("o-", "s--")):
             sub = sorted([r for r in rows if r["case"] == c and r["scheme"] == s],
                          key=lambda r: r["wall_per_sim_s"])
-            sub = [r for r in sub if r["error"] > 0 and math.isfinite(r["error"])]
+            sub = [r for r in sub if r["error"] > 0 and math.isfinite(r["error"])
+                   and r["status"] == "finished"]
             if not sub:
                 continue
             ax.loglog([r["wall_per_sim_s"] for r in sub], [r["error"] for r in sub], mk, label=s)

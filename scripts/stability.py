@@ -74,7 +74,9 @@ def write_md(rows, size, path, argv):
              "E - E0 - W <= 1% of M g d (W the work of the moving boundaries); dt above the "
              "floor; for still water also the largest speed below 1% of sqrt(g d) and the "
              "surface flat within dx/4. Expected outcomes: stable, refused at load (a clear "
-             "message naming the key), or caught by the health check (diagnosis, output kept).",
+             "message naming the key), or caught by the health check (diagnosis, output kept). "
+             "Wall times are the cost of each check, not speed figures: rows may have shared "
+             "the two cores with other runs (timings: speed_vs_error.md, scaling.md).",
              "", "| case | scheme | particles | steps | wall [s] | expected | outcome | "
              "verdict | criteria (value) |", "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:

@@ -60,32 +60,42 @@ def is_still_water(case) -> bool:
     return len(tops) == 1 and x0 <= 1e-9 and x1 >= case.domain.length - 1e-9
 
 
-def _solids(case, t):
-    """Half-planes and shapes fluid may not enter at time t: (kind, params, rotation), the
-    rotation (centre, angle) of a rolling body, its params at rest."""
+def _solids(case):
+    """The solids fluid may not enter, as a function of time t giving (kind, params, rotation)
+    for each: half-planes of the walls, bodies at their prescribed place, the piston; the
+    rotation (centre, angle) of a rolling body, its params then at rest. The kinematics are
+    built once, not per frame."""
     from ..motion import boundary_kinematics
     from ..scene import resolve_wavemaker
     L = case.domain.length
-    out = []
+    walls = []
     if "left" in case.domain.walls:
-        out.append(("box", (-np.inf, 0.0, -np.inf, np.inf), None))
+        walls.append(("box", (-np.inf, 0.0, -np.inf, np.inf), None))
     if "right" in case.domain.walls:
-        out.append(("box", (L, np.inf, -np.inf, np.inf), None))
+        walls.append(("box", (L, np.inf, -np.inf, np.inf), None))
     if "bottom" in case.domain.walls:
-        out.append(("box", (-np.inf, np.inf, -np.inf, 0.0), None))
-    for b in case.boundaries:
-        kin = boundary_kinematics(b)
-        d = kin(t)[0] if b.motion.type != "fixed" else np.zeros(2)
-        rot = (kin.centre, kin.series(t)[0]) if kin.rolls else None
-        if b.shape == "circle":
-            out.append(("circle", (0.5 * (b.x[0] + b.x[1]) + d[0], 0.5 * (b.y[0] + b.y[1]) + d[1],
-                                   0.5 * (b.x[1] - b.x[0])), rot))
-        else:
-            out.append(("box", (b.x[0] + d[0], b.x[1] + d[0], b.y[0] + d[1], b.y[1] + d[1]), rot))
+        walls.append(("box", (-np.inf, np.inf, -np.inf, 0.0), None))
+    bodies = [(b, boundary_kinematics(b)) for b in case.boundaries]
     wm = resolve_wavemaker(case)
-    if wm is not None:
-        out.append(("box", (-np.inf, wm.x + wm.kinematics()(t)[0][0], -np.inf, np.inf), None))
-    return out
+    piston = wm.kinematics() if wm is not None else None
+
+    def at(t):
+        out = list(walls)
+        for b, kin in bodies:
+            d = kin(t)[0] if b.motion.type != "fixed" else np.zeros(2)
+            rot = (kin.centre, kin.series(t)[0]) if kin.rolls else None
+            if b.shape == "circle":
+                out.append(("circle", (0.5 * (b.x[0] + b.x[1]) + d[0],
+                                       0.5 * (b.y[0] + b.y[1]) + d[1], 0.5 * (b.x[1] - b.x[0])),
+                            rot))
+            else:
+                out.append(("box", (b.x[0] + d[0], b.x[1] + d[0], b.y[0] + d[1], b.y[1] + d[1]),
+                            rot))
+        if piston is not None:
+            out.append(("box", (-np.inf, wm.x + piston(t)[0][0], -np.inf, np.inf), None))
+        return out
+
+    return at
 
 
 def _inside(x, y, solids, tol):
@@ -149,6 +159,7 @@ def assess(res, still: bool | None = None) -> list[Criterion]:
 
     n_out = n_pen = 0
     worst = None
+    solids_at = _solids(case)
     for f in range(times.size):
         fl = kind[f] == FLUID
         bnd = (kind[f] != FLUID) & live[f]
@@ -157,7 +168,7 @@ def assess(res, still: bool | None = None) -> list[Criterion]:
             bx, by = X[f][bnd], Y[f][bnd]
             o = (x < bx.min()) | (x > bx.max()) | (y < by.min())
             n_out = max(n_out, int(o.sum()))
-        hit = _inside(x, y, _solids(case, float(times[f])), 0.5 * dx)
+        hit = _inside(x, y, solids_at(float(times[f])), 0.5 * dx)
         if hit.sum() > n_pen:
             n_pen = int(hit.sum())
             k = np.flatnonzero(hit)[0]

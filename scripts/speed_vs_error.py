@@ -110,13 +110,17 @@ def one(spec: dict) -> dict:
     return row
 
 
-def plan(only):
+def plan(only, dx_only=None, scheme_only=None):
     runs = []
     for name, (file, dxs, sets) in STUDY.items():
         if only and name not in only:
             continue
         for scheme in SCHEMES:
+            if scheme_only and scheme not in scheme_only:
+                continue
             for dx in dxs:
+                if dx_only and not any(abs(dx - d) < 1e-12 for d in dx_only):
+                    continue
                 runs.append({"case": name, "file": file, "scheme": scheme, "dx": dx,
                              "sets": sets + [f"solver.dx={dx}", f"solver.scheme={scheme}"]})
     cost = {"hydrostatic": 0, "dam_break": 2, "sway_0.75": 3, "sway_1.25": 3, "wave_tank": 4}
@@ -144,27 +148,31 @@ def write(rows, argv):
 
     keys = ["case", "scheme", "dx", "status", "particles", "steps", "t", "loop_s",
             "process_wall_s", "wall_per_sim_s", "particle_steps_per_s", "peak_rss_mb", "error",
-            "detail"]
+            "detail", "measured"]
     with open(DOC / "speed_vs_error.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
     (DOC / "speed_vs_error.json").write_text(json.dumps(rows, indent=1))
     lines = ["# Speed against error", "",
-             f"Made by `python scripts/speed_vs_error.py {' '.join(argv)}` on the project's "
+             "Made by `python scripts/speed_vs_error.py` (last call: "
+             f"`python scripts/speed_vs_error.py {' '.join(argv)}`) on the project's "
              "2-core machine (numba on 2 threads, one run at a time; no other heavy job ran "
              "during the study unless noted). Wall time is the run loop's (JIT and set-up "
              "apart); peak memory is the run's own process. Errors as defined in the script's "
              "docstring.", "",
+             "Rows re-run later carry their own date; the rows without one were measured in "
+             "session 4 of 2026-12-12 by `python scripts/speed_vs_error.py`.", "",
              "| case | scheme | dx [m] | particles | steps | wall [s] | wall / simulated s | "
-             "particle-steps/s | peak MB | error | detail |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "particle-steps/s | peak MB | error | detail | measured |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['case']} | {r['scheme']} | {r['dx']:g} | {r['particles']} | "
                      f"{r['steps']} | {r['loop_s']:.1f} | {r['wall_per_sim_s']:.2f} | "
                      f"{r['particle_steps_per_s']:.3g} | {r['peak_rss_mb']:.0f} | "
-                     f"{100 * r['error']:.2f}% | {r['detail']} |" if r["status"] == "finished"
-                     else f"{r['status']} | {r['detail']} |")
+                     f"{100 * r['error']:.2f}% | {r['detail']} | {r.get('measured', '')} |"
+                     if r["status"] == "finished"
+                     else f"{r['status']} | {r['detail']} | {r.get('measured', '')} |")
     lines += ["", "## Observed convergence order (error ~ dx^p) and cost ratio", "",
               "| case | scheme | p | resolutions | ISPH / WCSPH wall per simulated s (same dx) |",
               "|---|---|---|---|---|"]
@@ -216,6 +224,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--only", nargs="*")
     ap.add_argument("--again", action="store_true")
+    ap.add_argument("--dx", nargs="*", type=float, help="only these resolutions")
+    ap.add_argument("--scheme", nargs="*", choices=SCHEMES, help="only these solvers")
     ap.add_argument("--one", help=argparse.SUPPRESS)
     ap.add_argument("--work", default=str(ROOT / "out" / "speed_vs_error"))
     a = ap.parse_args(argv)
@@ -226,7 +236,7 @@ def main(argv=None):
     work.mkdir(parents=True, exist_ok=True)
     store = DOC / "speed_vs_error.json"
     rows = json.loads(store.read_text()) if store.exists() else []
-    for spec in plan(a.only):
+    for spec in plan(a.only, a.dx, a.scheme):
         key = (spec["case"], spec["scheme"], spec["dx"])
         if not a.again and any((r["case"], r["scheme"], r["dx"]) == key for r in rows):
             continue
@@ -240,6 +250,8 @@ def main(argv=None):
             print(f"  failed (exit {p.returncode}): {p.stderr[-2000:]}", flush=True)
             continue
         row = json.loads(got[0])
+        row["measured"] = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+        row["command"] = "python scripts/speed_vs_error.py " + " ".join(argv)
         rows = [r for r in rows if (r["case"], r["scheme"], r["dx"]) != key] + [row]
         order = {n: k for k, n in enumerate(STUDY)}
         rows.sort(key=lambda r: (order.get(r["case"], 99), r["scheme"], -r["dx"]))

@@ -214,6 +214,9 @@ class Solver(_Model):
         0.125, "", "viscous limit: dt <= cfl_viscous h^2 / nu")
     dt: Pos | None = _f(None, "s", "fixed time step instead of the adaptive one (checked against the limits)")
     end_time: Pos = _f(..., "s", "simulated time to run")
+    settle_time: NonNeg = _f(
+        0.0, "s", "damped pre-run before t = 0 in which the particles settle from the initial "
+                  "lattice (sphsim/settle.py); 0: none")
     check_every: Annotated[Int, Field(ge=1)] = _f(10, "steps", "blow-up checks every this many steps")
     density_range: Range = _f(
         (0.8, 1.25), "", "allowed fluid density / rho0; outside it the run stops")

@@ -98,7 +98,7 @@ def estimate(case) -> Estimate:
         dt = min(dt_rest, so.cfl * case.h / max(v, 1e-12))
     else:
         dt = 0.5 * (dt_rest + dt_moving)
-    steps = int(math.ceil(so.end_time / dt))
+    steps = int(math.ceil((so.end_time + so.settle_time) / dt))  # settling steps too
     n = p.n
     snaps = int(so.end_time / case.output.snapshot_interval) + 2
     per = 4 if case.output.precision == "float32" else 8

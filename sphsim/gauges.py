@@ -20,7 +20,7 @@ from functools import lru_cache
 import numba as nb
 import numpy as np
 
-from .kernels import get_kernel
+from .kernels import kernel_id, kernel_w
 from .particles import FLUID
 
 
@@ -34,28 +34,29 @@ def point_cell(px, pz, xmin, ymin, size, nx, ny):
     return int(fy) * nx + int(fx)
 
 
+@nb.njit(cache=True, inline="always")
+def _fraction(K, px, pz, x, y, m, rho, kind, cell_start, xmin, ymin, size, nx, ny, h):
+    c = point_cell(px, pz, xmin, ymin, size, nx, ny)
+    if c < 0:
+        return 0.0
+    h2 = 4.0 * h * h
+    s = 0.0
+    for dyc in range(-1, 2):
+        row = c + dyc * nx
+        for j in range(cell_start[row - 1], cell_start[row + 2]):
+            if kind[j] != FLUID:
+                continue
+            dx = px - x[j]
+            dy = pz - y[j]
+            r2 = dx * dx + dy * dy
+            if r2 < h2:
+                s += m[j] / rho[j] * kernel_w(r2 ** 0.5, h, K)
+    return s
+
+
 @lru_cache(maxsize=None)
 def make_gauges(kernel: str):
-    w = get_kernel(kernel)[0]
-
-    @nb.njit(cache=True, inline="always")
-    def _fraction(px, pz, x, y, m, rho, kind, cell_start, xmin, ymin, size, nx, ny, h):
-        c = point_cell(px, pz, xmin, ymin, size, nx, ny)
-        if c < 0:
-            return 0.0
-        h2 = 4.0 * h * h
-        s = 0.0
-        for dyc in range(-1, 2):
-            row = c + dyc * nx
-            for j in range(cell_start[row - 1], cell_start[row + 2]):
-                if kind[j] != FLUID:
-                    continue
-                dx = px - x[j]
-                dy = pz - y[j]
-                r2 = dx * dx + dy * dy
-                if r2 < h2:
-                    s += m[j] / rho[j] * w(r2 ** 0.5, h)
-        return s
+    K = kernel_id(kernel)
 
     @nb.njit(cache=True, parallel=True)
     def gauge_levels(gx, z0, z1, dz, x, y, m, rho, kind, cell_start, xmin, ymin, size, nx, ny, h):
@@ -63,12 +64,12 @@ def make_gauges(kernel: str):
         out = np.full(gx.size, np.nan)
         for g in nb.prange(gx.size):
             z = z0
-            prev = _fraction(gx[g], z, x, y, m, rho, kind, cell_start, xmin, ymin, size, nx,
+            prev = _fraction(K, gx[g], z, x, y, m, rho, kind, cell_start, xmin, ymin, size, nx,
                              ny, h)
             wet = prev >= 0.5
             while z < z1:
                 zn = z + dz
-                cur = _fraction(gx[g], zn, x, y, m, rho, kind, cell_start, xmin, ymin, size,
+                cur = _fraction(K, gx[g], zn, x, y, m, rho, kind, cell_start, xmin, ymin, size,
                                 nx, ny, h)
                 if cur >= 0.5:
                     wet = True
@@ -103,7 +104,7 @@ def make_gauges(kernel: str):
                     dy = pz[k] - y[j]
                     r2 = dx * dx + dy * dy
                     if r2 < h2:
-                        wv = m[j] / rho[j] * w(r2 ** 0.5, h)
+                        wv = m[j] / rho[j] * kernel_w(r2 ** 0.5, h, K)
                         sw += wv
                         su += wv * u[j]
                         sv += wv * v[j]

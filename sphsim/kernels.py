@@ -5,8 +5,12 @@
 - wendland: Wendland C2 (Wendland 1995; Dehnen & Aly 2012),
   W = 7/(4 pi h^2) (1 - R/2)^4 (2R + 1), R <= 2.
 
-Each kernel is a pair of scalar numba functions w(r, h) and dwdr(r, h), inlined into the
-interaction loops that use them; `get_kernel(name)` is the only lookup.
+Each kernel is a pair of scalar numba functions w(r, h) and dwdr(r, h). The interaction loops
+call `kernel_w(r, h, K)` and `kernel_dwdr(r, h, K)` with the integer `K = kernel_id(name)`
+frozen in their closure, so the branch folds away at compile time and the compiled loops can
+be cached: numba's on-disk cache keys a closure by its captured values, and a captured
+dispatcher (a function) pickles differently in every process (numba issue #6264), which made
+each process compile every loop again and the cache grow without bound.
 """
 
 import math
@@ -55,6 +59,31 @@ KERNELS = {
     "quartic": (w_quartic, dwdr_quartic),
     "wendland": (w_wendland, dwdr_wendland),
 }
+
+
+KERNEL_IDS = {"quartic": 0, "wendland": 1}
+
+
+@nb.njit(cache=True, inline="always")
+def kernel_w(r, h, k):
+    """W(r) of kernel number k (KERNEL_IDS)."""
+    if k == 0:
+        return w_quartic(r, h)
+    return w_wendland(r, h)
+
+
+@nb.njit(cache=True, inline="always")
+def kernel_dwdr(r, h, k):
+    """dW/dr of kernel number k (KERNEL_IDS)."""
+    if k == 0:
+        return dwdr_quartic(r, h)
+    return dwdr_wendland(r, h)
+
+
+def kernel_id(name: str) -> int:
+    """The integer that selects the named kernel in kernel_w / kernel_dwdr."""
+    get_kernel(name)
+    return KERNEL_IDS[name]
 
 
 def get_kernel(name: str):

@@ -22,6 +22,7 @@ from .output import ResultWriter, checkpoint_path, read_checkpoint, write_checkp
 from .particles import Particles
 from .probes import Observers
 from .scene import build_scene
+from .settle import settle
 from .solvers import make_solver
 from .solvers.isph import SolverDiverged
 
@@ -165,8 +166,15 @@ class Simulation:
         parts = st.particles
         self.t_start = time.perf_counter()
         fixed = so.dt
+        settle_failed = None
         if not self.resumed:
             self.solver.prepare(st)
+            if so.settle_time > 0:
+                try:
+                    n = settle(st, self.solver, case)
+                    self.log(f"settled for {so.settle_time:g} s ({n} damped steps) before t = 0")
+                except SolverDiverged as e:
+                    settle_failed = e.diagnosis
             st.dt = initial_dt(case, self.solver, parts)
             self._outputs(st.dt)
         self.health = HealthCheck(case, self.scene, self.solver.stable_dt(parts, so))
@@ -176,6 +184,8 @@ class Simulation:
         t_warm = None
         status, diag = "finished", None
         end = so.end_time
+        if settle_failed is not None:
+            status, diag, end = "failed", settle_failed, st.t
         last_report = time.perf_counter()
         try:
             while st.t < end - 1e-12:

@@ -52,17 +52,17 @@ import numpy as np
 
 from ..damping import apply_layers
 from ..health import Diagnosis
-from ..particles import BOUNDARY, FLUID
+from ..particles import BOUNDARY, FLUID, LOST
 from ..terms.boundary_force import make_boundary_forces_renormalised
 from ..terms.collision import collision_control
 from ..terms.free_surface import make_free_surface, near_surface
 from ..terms.prediction import make_predict
 from ..terms.reflection import reflect_out_of_solids
-from ..terms.renormalisation import make_divergence, make_gradient, make_renormalisation
+from ..terms.renormalisation import make_divergence, make_gradient
 from ..terms.shifting import make_shifting
 from ..terms.wall_adami2012 import make_wall_pressure
 from .ppe import (DIRICHLET, IGNORED, UNKNOWN_FLUID, UNKNOWN_WALL, PressureSolver, SolveFailed,
-                  system_matrix, wall_reach)
+                  system_matrix)
 from .wcsph import fluid_extremes, rebin
 
 
@@ -120,7 +120,6 @@ class ISPH:
         self.nu = visc.nu if visc.model == "laminar" else 0.0
         self.predict = make_predict(so.kernel, visc.model)
         self.free_surface = make_free_surface(so.kernel)
-        self.renorm = make_renormalisation(so.kernel)
         self.divergence = make_divergence(so.kernel)
         self.gradient = make_gradient(so.kernel)
         self.shift = make_shifting(so.kernel) if self.opts.shifting.enabled else None
@@ -137,9 +136,8 @@ class ISPH:
         self.p_by_id = np.zeros(n)
         self.n_surface = 0
         self.ksum0 = None
-        self.timers = {k: 0.0 for k in ("neighbours", "free_surface", "shifting", "renormalise",
-                                        "predict", "assembly", "amg_setup", "solve", "correct",
-                                        "rest")}
+        self.timers = {k: 0.0 for k in ("neighbours", "free_surface", "shifting", "predict",
+                                        "assembly", "amg_setup", "solve", "correct", "rest")}
         self.solids = np.array(scene.solid_boxes, dtype=float).reshape(-1, 4)
         self.n_reflected = 0
         self.stepped = False
@@ -177,6 +175,13 @@ class ISPH:
         parts.v1[:] = parts.v
         return lost
 
+    def after_settle(self, state) -> None:
+        """Start the run from the settled state (sphsim/settle.py), keeping its pressure."""
+        parts = state.particles
+        parts.u1[:] = parts.u
+        parts.v1[:] = parts.v
+        self.stepped = False
+
     # ------------------------------------------------------------------ one step
     def _tick(self, key, t0):
         t1 = time.perf_counter()
@@ -210,46 +215,43 @@ class ISPH:
             surface = fluid & (ksum < 0.9)
         surf8 = surface.astype(np.int8)
         near = np.zeros(n, np.int8)
-        near_surface(x, y, kind, surf8, cell, cs, nx, h, near)
         self.n_surface = int(surface.sum())
+        if self.shift is None:
+            near_surface(x, y, kind, surf8, cell, cs, nx, h, near)
         t0 = self._tick("free_surface", t0)
 
-        L = np.empty((n, 2, 2))
-        self.renorm(x, y, m, rho, kind, cell, cs, nx, h, L)
-        t0 = self._tick("renormalise", t0)
         if self.shift is not None:
             sx, sy, du, dv = (np.empty(n) for _ in range(4))
-            self.shift(x, y, u, v, m, rho, kind, near, L, cell, cs, nx, h, self.dx,
-                       o.shifting.coefficient, o.shifting.max_fraction * self.dx, sx, sy, du, dv)
+            self.shift(x, y, u, v, m, rho, kind, surf8, cell, cs, nx, h, self.dx,
+                       o.shifting.coefficient, o.shifting.max_fraction * self.dx, sx, sy, du, dv,
+                       near)
             x += sx
             y += sy
             u += du
             v += dv
             t0 = self._tick("shifting", t0)
-            self.renorm(x, y, m, rho, kind, cell, cs, nx, h, L)
-        t0 = self._tick("renormalise", t0)
 
         walls = kind == BOUNDARY
-        code = np.full(n, IGNORED, np.int8)
-        code[fluid] = UNKNOWN_FLUID
-        code[surface] = DIRICHLET
-        reach = np.zeros(n, np.int8)
-        wall_reach(x, y, kind, cell, cs, nx, h, reach)
-        code[walls & (reach == 1)] = UNKNOWN_WALL
         pn = parts.p
-        pn[(code == DIRICHLET) | (code == IGNORED)] = 0.0
+        pn[surface | (kind == LOST)] = 0.0
         if o.surface_offset and self.n_surface:
             pn[surface] = surface_pressure(gcx[surface], gcy[surface], self.gx, self.gy,
                                            self.rho0, self.dx)
+        L = np.empty((n, 2, 2))
         gpx = np.empty(n)
         gpy = np.empty(n)
-        self.gradient(x, y, m, rho, kind, pn, L, cell, cs, nx, h, gpx, gpy)
-        gpx[walls] = self.rho0 * (self.gx - parts.bax[walls])
-        gpy[walls] = self.rho0 * (self.gy - parts.bay[walls])
         us = np.empty(n)
         vs = np.empty(n)
-        self.predict(x, y, u, v, rho, m, kind, cell, cs, nx, h, self.c0, self.alpha, self.nu,
-                     self.gx, self.gy, dt, us, vs)
+        reach = np.empty(n, np.int8)
+        self.predict(x, y, u, v, rho, m, kind, pn, cell, cs, nx, h, self.c0, self.alpha,
+                     self.nu, self.gx, self.gy, dt, us, vs, L, gpx, gpy, reach)
+        code = np.full(n, IGNORED, np.int8)
+        code[fluid] = UNKNOWN_FLUID
+        code[surface] = DIRICHLET
+        code[walls & (reach == 1)] = UNKNOWN_WALL
+        pn[code == IGNORED] = 0.0
+        gpx[walls] = self.rho0 * (self.gx - parts.bax[walls])
+        gpy[walls] = self.rho0 * (self.gy - parts.bay[walls])
         div = np.empty(n)
         self.divergence(x, y, m, rho, kind, us, vs, L, cell, cs, nx, h, div)
         t0 = self._tick("predict", t0)

@@ -17,7 +17,7 @@ import numba as nb
 import numpy as np
 import scipy.sparse as sp
 
-from ..kernels import get_kernel
+from ..kernels import kernel_dwdr, kernel_id
 from ..particles import BOUNDARY, FLUID
 
 UNKNOWN_FLUID, UNKNOWN_WALL, DIRICHLET, IGNORED = 0, 1, -1, -2
@@ -30,35 +30,36 @@ def laplacian_coef(m_j, rho_i, rho_j, F, r2, eta2):
     return m_j * 8.0 * F * r2 / (rs * rs * (r2 + eta2))
 
 
+@nb.njit(cache=True)
+def _laplacian_row(K, i, x, y, m, rho, unknown, cell, cell_start, nx, h, cols, vals, fill):
+    h2 = 4.0 * h * h
+    eta2 = 0.01 * h * h
+    diag = 0.0
+    k = fill
+    ci = cell[i]
+    for dyc in range(-1, 2):
+        row = ci + dyc * nx
+        for j in range(cell_start[row - 1], cell_start[row + 2]):
+            if j == i:
+                continue
+            dx = x[i] - x[j]
+            dy = y[i] - y[j]
+            r2 = dx * dx + dy * dy
+            if r2 >= h2:
+                continue
+            r = r2 ** 0.5
+            a = laplacian_coef(m[j], rho[i], rho[j], kernel_dwdr(r, h, K) / r, r2, eta2)
+            diag -= a
+            if cols is not None:
+                cols[k] = j
+                vals[k] = a
+            k += 1
+    return diag, k
+
+
 @lru_cache(maxsize=None)
 def make_laplacian(kernel: str):
-    dwdr = get_kernel(kernel)[1]
-
-    @nb.njit(cache=True)
-    def _row(i, x, y, m, rho, unknown, cell, cell_start, nx, h, cols, vals, fill):
-        h2 = 4.0 * h * h
-        eta2 = 0.01 * h * h
-        diag = 0.0
-        k = fill
-        ci = cell[i]
-        for dyc in range(-1, 2):
-            row = ci + dyc * nx
-            for j in range(cell_start[row - 1], cell_start[row + 2]):
-                if j == i:
-                    continue
-                dx = x[i] - x[j]
-                dy = y[i] - y[j]
-                r2 = dx * dx + dy * dy
-                if r2 >= h2:
-                    continue
-                r = r2 ** 0.5
-                a = laplacian_coef(m[j], rho[i], rho[j], dwdr(r, h) / r, r2, eta2)
-                diag -= a
-                if cols is not None:
-                    cols[k] = j
-                    vals[k] = a
-                k += 1
-        return diag, k
+    K = kernel_id(kernel)
 
     @nb.njit(cache=True, parallel=True)
     def assemble(x, y, m, rho, unknown, cell, cell_start, nx, h):
@@ -69,15 +70,16 @@ def make_laplacian(kernel: str):
         count = np.zeros(n + 1, np.int64)
         for i in nb.prange(n):
             if unknown[i] >= 0:
-                _, k = _row(i, x, y, m, rho, unknown, cell, cell_start, nx, h, None, None, 0)
+                _, k = _laplacian_row(K, i, x, y, m, rho, unknown, cell, cell_start, nx, h,
+                                      None, None, 0)
                 count[i + 1] = k + 1  # + diagonal
         start = np.cumsum(count)
         cols_all = np.empty(start[-1], np.int64)
         vals_all = np.empty(start[-1])
         for i in nb.prange(n):
             if unknown[i] >= 0:
-                diag, k = _row(i, x, y, m, rho, unknown, cell, cell_start, nx, h, cols_all,
-                               vals_all, start[i])
+                diag, k = _laplacian_row(K, i, x, y, m, rho, unknown, cell, cell_start, nx, h,
+                                         cols_all, vals_all, start[i])
                 cols_all[k] = i
                 vals_all[k] = diag
         return start, cols_all, vals_all
@@ -102,6 +104,39 @@ def laplacian_matrix(parts, cell, cell_start, grid, h, kernel, unknown_mask):
                       shape=(idx.size, idx.size))
     B = sp.csr_matrix((vals[~inner], (r_unknown[~inner], cols[~inner])), shape=(idx.size, n))
     return A, B, idx
+
+
+@nb.njit(cache=True)
+def _system_row(K, i, x, y, m, rho, code, order, cell, cell_start, nx, h, gx, gy, pd, cols, vals,
+         fill):
+    h2 = 4.0 * h * h
+    eta2 = 0.01 * h * h
+    diag = 0.0
+    rhs = 0.0
+    k = fill
+    ci = cell[i]
+    for dyc in range(-1, 2):
+        row = ci + dyc * nx
+        for j in range(cell_start[row - 1], cell_start[row + 2]):
+            if j == i or code[j] == IGNORED:
+                continue
+            dx = x[i] - x[j]
+            dy = y[i] - y[j]
+            r2 = dx * dx + dy * dy
+            if r2 >= h2:
+                continue
+            r = r2 ** 0.5
+            a = laplacian_coef(m[j], rho[i], rho[j], kernel_dwdr(r, h, K) / r, r2, eta2)
+            diag -= a
+            rhs -= a * (gx[i] * dx + gy[i] * dy)
+            if code[j] == DIRICHLET:
+                rhs -= a * pd[j]
+            elif code[j] >= 0:
+                if cols is not None:
+                    cols[k] = order[j]
+                    vals[k] = a
+                k += 1
+    return diag, rhs, k
 
 
 @lru_cache(maxsize=None)
@@ -129,39 +164,7 @@ def make_system(kernel: str):
     them a discrete Neumann condition p_w - p_j = rho (g - a_w) . x_wj: the wall pressure
     continues the fluid's with the hydrostatic and inertial gradient, as Adami et al. (2012)
     extrapolate it in WCSPH."""
-    dwdr = get_kernel(kernel)[1]
-
-    @nb.njit(cache=True)
-    def _row(i, x, y, m, rho, code, order, cell, cell_start, nx, h, gx, gy, pd, cols, vals,
-             fill):
-        h2 = 4.0 * h * h
-        eta2 = 0.01 * h * h
-        diag = 0.0
-        rhs = 0.0
-        k = fill
-        ci = cell[i]
-        for dyc in range(-1, 2):
-            row = ci + dyc * nx
-            for j in range(cell_start[row - 1], cell_start[row + 2]):
-                if j == i or code[j] == IGNORED:
-                    continue
-                dx = x[i] - x[j]
-                dy = y[i] - y[j]
-                r2 = dx * dx + dy * dy
-                if r2 >= h2:
-                    continue
-                r = r2 ** 0.5
-                a = laplacian_coef(m[j], rho[i], rho[j], dwdr(r, h) / r, r2, eta2)
-                diag -= a
-                rhs -= a * (gx[i] * dx + gy[i] * dy)
-                if code[j] == DIRICHLET:
-                    rhs -= a * pd[j]
-                elif code[j] >= 0:
-                    if cols is not None:
-                        cols[k] = order[j]
-                        vals[k] = a
-                    k += 1
-        return diag, rhs, k
+    K = kernel_id(kernel)
 
     @nb.njit(cache=True, parallel=True)
     def assemble(x, y, m, rho, code, order, cell, cell_start, nx, h, gx, gy, pd, rhs):
@@ -172,8 +175,8 @@ def make_system(kernel: str):
         for i in nb.prange(n):
             k = 1
             if code[i] >= 0:
-                _, _, k = _row(i, x, y, m, rho, code, order, cell, cell_start, nx, h, gx, gy,
-                               pd, None, None, 0)
+                _, _, k = _system_row(K, i, x, y, m, rho, code, order, cell, cell_start, nx, h,
+                                      gx, gy, pd, None, None, 0)
                 k += 1
             count[order[i] + 1] = k
         indptr = np.cumsum(count)
@@ -183,8 +186,8 @@ def make_system(kernel: str):
             r = order[i]
             s = indptr[r]
             if code[i] >= 0:
-                diag, b, k = _row(i, x, y, m, rho, code, order, cell, cell_start, nx, h, gx,
-                                  gy, pd, cols, vals, s)
+                diag, b, k = _system_row(K, i, x, y, m, rho, code, order, cell, cell_start, nx,
+                                         h, gx, gy, pd, cols, vals, s)
                 rhs[r] += b
             else:
                 diag, k = 1.0, s

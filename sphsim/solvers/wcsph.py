@@ -24,7 +24,7 @@ import numba as nb
 import numpy as np
 
 from ..damping import apply_layers
-from ..kernels import get_kernel
+from ..kernels import kernel_dwdr, kernel_id
 from ..neighbours import bin_particles
 from ..particles import BOUNDARY, FLUID, LOST
 from ..terms.continuity import continuity_pair
@@ -33,7 +33,7 @@ from ..terms.density_diffusion import (density_diffusion_molteni2009,
 from ..terms.eos import tait_pressure_into
 from ..terms.momentum import pressure_pair
 from ..terms.viscosity import viscosity_monaghan1992, viscosity_morris1997
-from ..terms.boundary_force import VISC_CODES, make_boundary_force
+from ..terms.boundary_force import VISC_CODES, boundary_force
 from ..terms.wall_adami2012 import make_wall_pressure
 
 EULER_EVERY = 40
@@ -47,13 +47,11 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
     With `forces`, boundary particles gather the same pair terms from their fluid neighbours,
     so the force on a boundary particle w, m_w sum_f (...) grad_w W_wf, is exactly minus the
     sum of the forces it exerts on the fluid (pressure and viscous parts kept apart)."""
-    dwdr = get_kernel(kernel)[1]
+    K = kernel_id(kernel)
     VISC = VISC_CODES[viscosity]
     DIFF = bool(diffusion)
     HYDRO = bool(hydrostatic)
     FORCES = bool(forces)
-
-    _boundary_force = make_boundary_force(kernel, viscosity)
 
     @nb.njit(cache=True, parallel=True)
     def rates(x, y, u, v, rho, p, m, kind, cell, cell_start, nx, h, c0, alpha, nu, delta,
@@ -69,8 +67,9 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
                 ay[i] = 0.0
                 drho[i] = 0.0
                 if FORCES and kind[i] == BOUNDARY:
-                    _boundary_force(i, x, y, u, v, rho, p, m, kind, no_L, cell, cell_start, nx,
-                                    h, h2, eta2, c0, alpha, nu, fpx, fpy, fvx, fvy)
+                    boundary_force(K, VISC, False, i, x, y, u, v, rho, p, m, kind, no_L, cell,
+                                   cell_start, nx, h, h2, eta2, c0, alpha, nu, fpx, fpy, fvx,
+                                   fvy)
                 continue
             c = cell[i]
             rho_i = rho[i]
@@ -87,7 +86,7 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
                     if r2 >= h2 or j == i:
                         continue
                     r = r2 ** 0.5
-                    F = dwdr(r, h) / r
+                    F = kernel_dwdr(r, h, K) / r
                     gwx = dx * F
                     gwy = dy * F
                     uij = u[i] - u[j]
@@ -252,6 +251,11 @@ class WCSPH:
         p = state.particles
         p.u1[:] = p.u; p.v1[:] = p.v; p.rho1[:] = p.rho
         return self.evaluate(p)
+
+    def after_settle(self, state) -> None:
+        """Start the run from the settled state (sphsim/settle.py): rates at rest, Verlet's
+        previous level equal to the current one."""
+        self.prepare(state)
 
     def step(self, state, dt: float) -> np.ndarray:
         """Advance state by dt from the rates at its current level, then evaluate the rates of

@@ -9,7 +9,7 @@ from functools import lru_cache
 
 import numba as nb
 
-from ..kernels import get_kernel
+from ..kernels import kernel_dwdr, kernel_id
 from ..particles import BOUNDARY, FLUID
 from .momentum import pressure_pair
 from .viscosity import viscosity_monaghan1992, viscosity_morris1997
@@ -17,72 +17,67 @@ from .viscosity import viscosity_monaghan1992, viscosity_morris1997
 VISC_CODES = {"none": 0, "artificial": 1, "laminar": 2}
 
 
-@lru_cache(maxsize=None)
-def make_boundary_force(kernel: str, viscosity: str, renormalised: bool = False):
-    """The per-particle force function (inlined into the callers' loops). With `renormalised`
-    each pair's kernel gradient is renormalised by the fluid particle's matrix L_f (Bonet & Lok
-    1999): ISPH's pressure is free of the lattice moment error that WCSPH's pressure carries
-    (the quartic's moment at h = 1.3 dx is 0.9775), so the plain pair sum would read its wall
-    load that much low. Without it L is not read (pass any (k, 2, 2) array)."""
-    dwdr = get_kernel(kernel)[1]
-    VISC = VISC_CODES[viscosity]
-    RENORM = bool(renormalised)
-
-    @nb.njit(cache=True, inline="always")
-    def _boundary_force(i, x, y, u, v, rho, p, m, kind, L, cell, cell_start, nx, h, h2, eta2,
-                        c0, alpha, nu, fpx, fpy, fvx, fvy):
-        c = cell[i]
-        rho_i = rho[i]
-        pr_i = p[i] / (rho_i * rho_i)
-        px = 0.0
-        py = 0.0
-        vx = 0.0
-        vy = 0.0
-        for dyc in range(-1, 2):
-            row = c + dyc * nx
-            for j in range(cell_start[row - 1], cell_start[row + 2]):
-                if kind[j] != FLUID:
-                    continue
-                dx = x[i] - x[j]
-                dy = y[i] - y[j]
-                r2 = dx * dx + dy * dy
-                if r2 >= h2:
-                    continue
-                r = r2 ** 0.5
-                F = dwdr(r, h) / r
-                if RENORM:
-                    gx = (L[j, 0, 0] * dx + L[j, 0, 1] * dy) * F
-                    gy = (L[j, 1, 0] * dx + L[j, 1, 1] * dy) * F
-                else:
-                    gx = dx * F
-                    gy = dy * F
-                s = pressure_pair(m[j], pr_i, p[j], rho[j])
-                px += s * gx
-                py += s * gy
-                uij = u[i] - u[j]
-                vij = v[i] - v[j]
-                if VISC == 1:
-                    q = viscosity_monaghan1992(uij * dx + vij * dy, r2, eta2, h, alpha, c0,
-                                               rho_i, rho[j], m[j])
-                    vx += q * dx * F
-                    vy += q * dy * F
-                if VISC == 2:
-                    q = viscosity_morris1997(r2 * F, r2, eta2, nu, rho_i, rho[j], m[j])
-                    vx += q * uij
-                    vy += q * vij
-        fpx[i] = m[i] * px
-        fpy[i] = m[i] * py
-        fvx[i] = m[i] * vx
-        fvy[i] = m[i] * vy
-
-    return _boundary_force
+@nb.njit(cache=True, inline="always")
+def boundary_force(K, VISC, RENORM, i, x, y, u, v, rho, p, m, kind, L, cell, cell_start, nx, h,
+                   h2, eta2, c0, alpha, nu, fpx, fpy, fvx, fvy):
+    """Pressure and viscous force of the fluid on boundary particle i (inlined into the
+    callers' loops); K the kernel (kernels.KERNEL_IDS), VISC the viscosity model (VISC_CODES),
+    RENORM whether each pair's kernel gradient is renormalised by the fluid particle's matrix
+    L_f (Bonet & Lok 1999): ISPH's pressure is free of the lattice moment error that WCSPH's
+    pressure carries (the quartic's moment at h = 1.3 dx is 0.9775), so the plain pair sum
+    would read its wall load that much low. Without it L is not read (pass any (k, 2, 2)
+    array). The callers pass constants, so the branches fold at compile time."""
+    c = cell[i]
+    rho_i = rho[i]
+    pr_i = p[i] / (rho_i * rho_i)
+    px = 0.0
+    py = 0.0
+    vx = 0.0
+    vy = 0.0
+    for dyc in range(-1, 2):
+        row = c + dyc * nx
+        for j in range(cell_start[row - 1], cell_start[row + 2]):
+            if kind[j] != FLUID:
+                continue
+            dx = x[i] - x[j]
+            dy = y[i] - y[j]
+            r2 = dx * dx + dy * dy
+            if r2 >= h2:
+                continue
+            r = r2 ** 0.5
+            F = kernel_dwdr(r, h, K) / r
+            if RENORM:
+                gx = (L[j, 0, 0] * dx + L[j, 0, 1] * dy) * F
+                gy = (L[j, 1, 0] * dx + L[j, 1, 1] * dy) * F
+            else:
+                gx = dx * F
+                gy = dy * F
+            s = pressure_pair(m[j], pr_i, p[j], rho[j])
+            px += s * gx
+            py += s * gy
+            uij = u[i] - u[j]
+            vij = v[i] - v[j]
+            if VISC == 1:
+                q = viscosity_monaghan1992(uij * dx + vij * dy, r2, eta2, h, alpha, c0,
+                                           rho_i, rho[j], m[j])
+                vx += q * dx * F
+                vy += q * dy * F
+            if VISC == 2:
+                q = viscosity_morris1997(r2 * F, r2, eta2, nu, rho_i, rho[j], m[j])
+                vx += q * uij
+                vy += q * vij
+    fpx[i] = m[i] * px
+    fpy[i] = m[i] * py
+    fvx[i] = m[i] * vx
+    fvy[i] = m[i] * vy
 
 
 @lru_cache(maxsize=None)
 def make_boundary_forces_renormalised(kernel: str, viscosity: str):
     """Parallel loop filling the force arrays of all boundary particles, renormalised pairs
     (ISPH, after its pressure solve)."""
-    one = make_boundary_force(kernel, viscosity, True)
+    K = kernel_id(kernel)
+    VISC = VISC_CODES[viscosity]
 
     @nb.njit(cache=True, parallel=True)
     def boundary_forces(x, y, u, v, rho, p, m, kind, L, cell, cell_start, nx, h, c0, alpha, nu,
@@ -91,8 +86,8 @@ def make_boundary_forces_renormalised(kernel: str, viscosity: str):
         eta2 = 0.01 * h * h
         for i in nb.prange(x.size):
             if kind[i] == BOUNDARY:
-                one(i, x, y, u, v, rho, p, m, kind, L, cell, cell_start, nx, h, h2, eta2, c0,
-                    alpha, nu, fpx, fpy, fvx, fvy)
+                boundary_force(K, VISC, True, i, x, y, u, v, rho, p, m, kind, L, cell,
+                               cell_start, nx, h, h2, eta2, c0, alpha, nu, fpx, fpy, fvx, fvy)
             else:
                 fpx[i] = 0.0
                 fpy[i] = 0.0

@@ -12,6 +12,11 @@ next to them; the two integral criteria depend on thresholds. The arc radius R i
 spacing dx: on the test shapes (tests/test_free_surface.py) R = dx keeps precision 100% and
 recall >= 99% with the particles jittered by up to 0.2 dx, while R = 1.2 dx lets neighbours
 close gaps above surface particles (recall down to 96%).
+
+A cheap test runs first: it marks the 64 equal sectors of the circle that the arcs cover for
+certain (angles from polynomial approximations, each arc narrowed by more than their error);
+only where a sector is left open does the exact interval test decide, so the flags are those
+of the exact test.
 """
 
 from __future__ import annotations
@@ -22,7 +27,7 @@ from functools import lru_cache
 import numba as nb
 import numpy as np
 
-from ..kernels import get_kernel
+from ..kernels import kernel_dwdr, kernel_id, kernel_w
 from ..particles import FLUID, LOST
 
 MAX_ARCS = 256
@@ -64,15 +69,53 @@ FULL_MASK = np.uint64(0xFFFFFFFFFFFFFFFF)
 def _bins_inside(a, b):
     """Bit mask of the NBINS equal sectors of the circle that lie wholly inside the arc [a, b]
     (radians, width < 2 pi): a cheap, conservative cover test. When the arcs' sectors fill the
-    mask the circle is covered for certain; otherwise the exact test decides."""
+    mask the circle is covered for certain; otherwise the exact test decides. The sectors
+    k0 .. k1 - 1 form a run of set bits rotated to k0, built without a loop."""
     two_pi = 2.0 * math.pi
     step = two_pi / NBINS
-    k0 = int(math.ceil((a % two_pi) / step - 1e-12))
-    k1 = int(math.floor((a % two_pi + (b - a)) / step + 1e-12))  # sectors k0 .. k1 - 1
-    mask = np.uint64(0)
-    for k in range(k0, k1):
-        mask |= np.uint64(1) << np.uint64(k % NBINS)
-    return mask
+    am = a % two_pi
+    k0 = int(math.ceil(am / step - 1e-12))
+    k1 = int(math.floor((am + (b - a)) / step + 1e-12))
+    count = k1 - k0
+    if count <= 0:
+        return np.uint64(0)
+    if count >= NBINS:
+        return FULL_MASK
+    run = (np.uint64(1) << np.uint64(count)) - np.uint64(1)
+    s = k0 % NBINS
+    if s == 0:
+        return run
+    return (run << np.uint64(s)) | (run >> np.uint64(NBINS - s))
+
+
+ARC_MARGIN = 0.01  # radians; above the error bounds of _fast_atan2 (0.0039) + _fast_acos (7e-5)
+
+
+@nb.njit(cache=True, inline="always")
+def _fast_atan2(y, x):
+    """atan2 to within 0.0039 rad, without a libm call: atan z ~ z pi/4 + 0.273 z (1 - z) on
+    [0, 1] (Rajan et al. 2006), then the octant."""
+    ax = abs(x)
+    ay = abs(y)
+    if ax == 0.0 and ay == 0.0:
+        return 0.0
+    if ax >= ay:
+        z = ay / ax
+        a = z * (0.25 * math.pi + 0.273 * (1.0 - z))
+    else:
+        z = ax / ay
+        a = 0.5 * math.pi - z * (0.25 * math.pi + 0.273 * (1.0 - z))
+    if x < 0.0:
+        a = math.pi - a
+    if y < 0.0:
+        a = -a
+    return a
+
+
+@nb.njit(cache=True, inline="always")
+def _fast_acos(t):
+    """acos t for 0 <= t <= 1 to within 7e-5 rad (Abramowitz & Stegun 4.4.45)."""
+    return math.sqrt(1.0 - t) * (1.5707288 + t * (-0.2121144 + t * (0.0742610 - 0.0187293 * t)))
 
 
 @nb.njit(cache=True)
@@ -105,7 +148,7 @@ def _exact_arc_test(i, x, y, kind, cell, cell_start, nx, h2, reach2, radius):
 
 @lru_cache(maxsize=None)
 def make_free_surface(kernel: str):
-    w, dwdr = get_kernel(kernel)
+    K = kernel_id(kernel)
 
     @nb.njit(cache=True, parallel=True)
     def free_surface(x, y, m, rho, kind, cell, cell_start, nx, h, radius, arc, div, ksum, gcx,
@@ -127,7 +170,7 @@ def make_free_surface(kernel: str):
             dv = 0.0
             gx = 0.0
             gy = 0.0
-            ks = m[i] / rho[i] * w(0.0, h)
+            ks = m[i] / rho[i] * kernel_w(0.0, h, K)
             ci = cell[i]
             for dyc in range(-1, 2):
                 row = ci + dyc * nx
@@ -142,18 +185,19 @@ def make_free_surface(kernel: str):
                     r = r2 ** 0.5
                     vol = m[j] / rho[j]
                     if r > 0.0:
-                        dw = dwdr(r, h)
+                        dw = kernel_dwdr(r, h, K)
                         dv -= vol * r * dw
                         gx += vol * dw * dx / r
                         gy += vol * dw * dy / r
-                    ks += vol * w(r, h)
+                    ks += vol * kernel_w(r, h, K)
                     if r2 < reach2:
                         if r == 0.0:
                             mask = FULL_MASK
                         else:
-                            theta = math.atan2(-dy, -dx)
-                            half = math.acos(r / (2.0 * radius))
-                            mask |= _bins_inside(theta - half, theta + half)
+                            theta = _fast_atan2(-dy, -dx)
+                            half = _fast_acos(r / (2.0 * radius)) - ARC_MARGIN
+                            if half > 0.0:
+                                mask |= _bins_inside(theta - half, theta + half)
             if mask != FULL_MASK:
                 arc[i] = _exact_arc_test(i, x, y, kind, cell, cell_start, nx, h2, reach2,
                                          radius)

@@ -13,13 +13,23 @@ from functools import lru_cache
 
 import numba as nb
 
-from ..kernels import get_kernel
+from ..kernels import kernel_dwdr, kernel_id
 from ..particles import FLUID, LOST
+
+
+@nb.njit(cache=True, inline="always")
+def invert_moment(a, b, c, d):
+    """L = M^-1 for the moment matrix M = [[a, b], [c, d]]; the identity where M is near
+    singular (too few neighbours), so the plain gradient is used there."""
+    det = a * d - b * c
+    if abs(det) > 1e-6 * (a * a + d * d) and abs(det) > 0.0:
+        return d / det, -b / det, -c / det, a / det
+    return 1.0, 0.0, 0.0, 1.0
 
 
 @lru_cache(maxsize=None)
 def make_renormalisation(kernel: str):
-    dwdr = get_kernel(kernel)[1]
+    K = kernel_id(kernel)
 
     @nb.njit(cache=True, parallel=True)
     def renormalisation(x, y, m, rho, kind, cell, cell_start, nx, h, out):
@@ -42,23 +52,13 @@ def make_renormalisation(kernel: str):
                         if r2 >= h2 or j == i:
                             continue
                         r = r2 ** 0.5
-                        F = dwdr(r, h) / r * m[j] / rho[j]
+                        F = kernel_dwdr(r, h, K) / r * m[j] / rho[j]
                         # (x_j - x_i) (x) grad_i W = -(dx, dy) (x) (dx, dy) F
                         a -= dx * dx * F
                         b -= dx * dy * F
                         c -= dy * dx * F
                         d -= dy * dy * F
-            det = a * d - b * c
-            if abs(det) > 1e-6 * (a * a + d * d) and abs(det) > 0.0:
-                out[i, 0, 0] = d / det
-                out[i, 0, 1] = -b / det
-                out[i, 1, 0] = -c / det
-                out[i, 1, 1] = a / det
-            else:
-                out[i, 0, 0] = 1.0
-                out[i, 0, 1] = 0.0
-                out[i, 1, 0] = 0.0
-                out[i, 1, 1] = 1.0
+            out[i, 0, 0], out[i, 0, 1], out[i, 1, 0], out[i, 1, 1] = invert_moment(a, b, c, d)
 
     return renormalisation
 
@@ -66,7 +66,7 @@ def make_renormalisation(kernel: str):
 @lru_cache(maxsize=None)
 def make_gradient(kernel: str):
     """Renormalised SPH gradient of a scalar field, sum_j V_j (f_j - f_i) L_i grad_i W_ij."""
-    dwdr = get_kernel(kernel)[1]
+    K = kernel_id(kernel)
 
     @nb.njit(cache=True, parallel=True)
     def gradient(x, y, m, rho, kind, f, L, cell, cell_start, nx, h, gx, gy):
@@ -86,7 +86,7 @@ def make_gradient(kernel: str):
                         if r2 >= h2 or j == i:
                             continue
                         r = r2 ** 0.5
-                        F = dwdr(r, h) / r * m[j] / rho[j] * (f[j] - f[i])
+                        F = kernel_dwdr(r, h, K) / r * m[j] / rho[j] * (f[j] - f[i])
                         sx += dx * F
                         sy += dy * F
             gx[i] = L[i, 0, 0] * sx + L[i, 0, 1] * sy
@@ -99,7 +99,7 @@ def make_gradient(kernel: str):
 def make_divergence(kernel: str):
     """Renormalised SPH divergence of a vector field, sum_j V_j (u_j - u_i) . L_i grad_i W_ij,
     for the fluid particles (others get 0); exact for linear fields like `make_gradient`."""
-    dwdr = get_kernel(kernel)[1]
+    K = kernel_id(kernel)
 
     @nb.njit(cache=True, parallel=True)
     def divergence(x, y, m, rho, kind, fu, fv, L, cell, cell_start, nx, h, out):
@@ -125,7 +125,7 @@ def make_divergence(kernel: str):
                     if r2 >= h2:
                         continue
                     r = r2 ** 0.5
-                    F = dwdr(r, h) / r * m[j] / rho[j]
+                    F = kernel_dwdr(r, h, K) / r * m[j] / rho[j]
                     du = (fu[j] - fu[i]) * F
                     dv = (fv[j] - fv[i]) * F
                     s00 += du * dx

@@ -8,7 +8,9 @@ apart). At and within 2h of the free surface only the tangential part is kept,
 dr <- (I - n n) dr, with n the normal of the kernel truncation, grad sum_j V_j W_ij, so the
 surface is not pulled inward. The shift is capped at a fraction of dx per step. The velocity
 is carried to the shifted position to first order, u_i += dr_i . grad u_i, with the
-renormalised gradient (Lind et al. 2012, eq. 15).
+renormalised gradient (Lind et al. 2012, eq. 15). The same pair loop sums the moment matrix of
+that gradient (terms/renormalisation.py) and finds whether a free-surface particle lies within
+2h (`near`), so shifting costs one pass over the neighbours.
 """
 
 from __future__ import annotations
@@ -17,23 +19,25 @@ from functools import lru_cache
 
 import numba as nb
 
-from ..kernels import get_kernel
+from ..kernels import kernel_dwdr, kernel_id, kernel_w
 from ..particles import FLUID, LOST
+from .renormalisation import invert_moment
 
 R_TENSILE = 0.2
 
 
 @lru_cache(maxsize=None)
 def make_shifting(kernel: str):
-    w, dwdr = get_kernel(kernel)
+    K = kernel_id(kernel)
 
     @nb.njit(cache=True, parallel=True)
-    def shifting(x, y, u, v, m, rho, kind, near, L, cell, cell_start, nx, h, dx0, coef,
-                 max_shift, sx, sy, du, dv):
-        """Shift (sx, sy) and velocity change (du, dv) of every fluid particle."""
+    def shifting(x, y, u, v, m, rho, kind, surface, cell, cell_start, nx, h, dx0, coef,
+                 max_shift, sx, sy, du, dv, near):
+        """Shift (sx, sy) and velocity change (du, dv) of every fluid particle; near[i] = 1
+        for fluid particles on or within 2h of a free-surface one (surface[j] = 1)."""
         n = x.size
         h2 = 4.0 * h * h
-        w0 = w(dx0, h)
+        w0 = kernel_w(dx0, h, K)
         D = coef * h * h
         cap2 = max_shift * max_shift
         for i in nb.prange(n):
@@ -41,8 +45,13 @@ def make_shifting(kernel: str):
             sy[i] = 0.0
             du[i] = 0.0
             dv[i] = 0.0
+            near[i] = 0
             if kind[i] != FLUID:
                 continue
+            close = surface[i] != 0
+            ma = 0.0
+            mb = 0.0
+            md = 0.0
             cx = 0.0
             cy = 0.0
             nx0 = 0.0
@@ -62,9 +71,14 @@ def make_shifting(kernel: str):
                     r2 = dx * dx + dy * dy
                     if r2 >= h2:
                         continue
+                    if surface[j]:
+                        close = True
                     r = r2 ** 0.5
-                    F = dwdr(r, h) / r * m[j] / rho[j]
-                    q = w(r, h) / w0
+                    F = kernel_dwdr(r, h, K) / r * m[j] / rho[j]
+                    ma -= dx * dx * F
+                    mb -= dx * dy * F
+                    md -= dy * dy * F
+                    q = kernel_w(r, h, K) / w0
                     q2 = q * q
                     c = 1.0 + R_TENSILE * q2 * q2
                     cx += c * F * dx
@@ -79,7 +93,8 @@ def make_shifting(kernel: str):
                     gv1 += b * dy
             ddx = -D * cx
             ddy = -D * cy
-            if near[i]:
+            if close:
+                near[i] = 1
                 nn = (nx0 * nx0 + ny0 * ny0) ** 0.5
                 if nn > 0.0:
                     ex = nx0 / nn
@@ -94,10 +109,11 @@ def make_shifting(kernel: str):
                 ddy *= f
             sx[i] = ddx
             sy[i] = ddy
-            dudx = L[i, 0, 0] * gu0 + L[i, 0, 1] * gu1
-            dudy = L[i, 1, 0] * gu0 + L[i, 1, 1] * gu1
-            dvdx = L[i, 0, 0] * gv0 + L[i, 0, 1] * gv1
-            dvdy = L[i, 1, 0] * gv0 + L[i, 1, 1] * gv1
+            l00, l01, l10, l11 = invert_moment(ma, mb, mb, md)
+            dudx = l00 * gu0 + l01 * gu1
+            dudy = l10 * gu0 + l11 * gu1
+            dvdx = l00 * gv0 + l01 * gv1
+            dvdy = l10 * gv0 + l11 * gv1
             du[i] = ddx * dudx + ddy * dudy
             dv[i] = ddx * dvdx + ddy * dvdy
 

@@ -13,14 +13,14 @@ from functools import lru_cache
 
 import numba as nb
 
-from ..kernels import get_kernel
+from ..kernels import kernel_id, kernel_w
 from ..particles import BOUNDARY, FLUID
 from .eos import tait_density_scalar
 
 
 @lru_cache(maxsize=None)
 def make_wall_pressure(kernel: str):
-    w = get_kernel(kernel)[0]
+    K = kernel_id(kernel)
 
     @nb.njit(cache=True, parallel=True)
     def wall_pressure(x, y, rho, p, kind, bax, bay, cell, cell_start, nx, h, gx, gy,
@@ -45,7 +45,7 @@ def make_wall_pressure(kernel: str):
                     r2 = dx * dx + dy * dy
                     if r2 >= h2:
                         continue
-                    wij = w(r2 ** 0.5, h)
+                    wij = kernel_w(r2 ** 0.5, h, K)
                     sw += wij
                     sp += p[j] * wij
                     srx += rho[j] * dx * wij

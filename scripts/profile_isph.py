@@ -1,0 +1,79 @@
+"""Per-phase cost of the ISPH step on a case: median over steps of each phase's wall time, in
+ms per step and ns per particle, so that changes to one phase can be told from the machine's
+noise (the loop total varies by 10-20% from run to run on a shared 2-core machine; the
+per-step medians by a few per cent).
+
+Usage: python scripts/profile_isph.py [--case cases/wave_tank.yaml] [--dx 0.01] [--steps 40]
+       [--threads 2] [--set KEY=VALUE ...] [--resume RESULT.nc]
+
+The first steps of a run (still water, a fresh AMG hierarchy) are cheaper than those of a
+developed flow; --resume RESULT.nc profiles from the checkpoint of an earlier run instead (the
+case and --set overrides must be those of that run; the files are copied, not changed).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--case", default=str(ROOT / "cases" / "wave_tank.yaml"))
+    ap.add_argument("--dx", type=float, default=0.01)
+    ap.add_argument("--steps", type=int, default=40)
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--set", action="append", default=[])
+    ap.add_argument("--resume", default=None, help="result file whose checkpoint to start from")
+    a = ap.parse_args(argv)
+    import shutil
+
+    import numba
+
+    from sphsim.config import load_case
+    from sphsim.simulation import Simulation
+    numba.set_num_threads(a.threads)
+    with tempfile.TemporaryDirectory() as tmp:
+        case = load_case(a.case, ["solver.scheme=isph", f"solver.dx={a.dx}",
+                                  f"output.path={Path(tmp) / 'p.nc'}",
+                                  "output.snapshot_interval=1e9", "output.series_interval=1e9",
+                                  "solver.end_time=1e9"] + a.set)
+        if a.resume:
+            shutil.copy(a.resume, Path(tmp) / "p.nc")
+            shutil.copy(a.resume + ".ckpt.npz", Path(tmp) / "p.nc.ckpt.npz")
+            sim = Simulation(case, resume=True)
+            st, so = sim.state, sim.solver
+        else:
+            sim = Simulation(case, overwrite=True)
+            st, so = sim.state, sim.solver
+            so.prepare(st)
+            st.dt = so.stable_dt(st.particles, case.solver)
+        so.step(st, st.dt)
+        rows = []
+        t0_sim = st.t
+        for _ in range(a.steps):
+            before = dict(so.timers)
+            t0 = time.perf_counter()
+            dt = st.dt
+            so.step(st, dt)
+            st.dt = min(so.stable_dt(st.particles, case.solver), 1.1 * dt)
+            total = time.perf_counter() - t0
+            rows.append({**{k: so.timers[k] - before[k] for k in so.timers}, "step": total})
+        n = st.particles.n
+    print(f"{Path(a.case).name} dx={a.dx} threads={a.threads}: {n} particles, {a.steps} steps "
+          f"from t = {t0_sim:.3g} s, medians per step")
+    for k in rows[0]:
+        v = np.median([r[k] for r in rows])
+        print(f"  {k:13s} {1e3 * v:8.2f} ms  {1e9 * v / n:8.1f} ns/particle")
+
+
+if __name__ == "__main__":
+    main()

@@ -65,7 +65,9 @@ def wall_plot(outdir: Path, size: str, path: Path) -> bool:
 
 def write_md(rows, size, path, argv):
     lines = ["# Stability on hard cases", "",
-             f"Made by `python scripts/stability.py {' '.join(argv)}` on the project's 2-core "
+             f"Made by `python scripts/stability.py --size {size}` (rows added or re-run since "
+             f"with `--only NAME`; last call `python scripts/stability.py {' '.join(argv)}`) on "
+             "the project's 2-core "
              "machine (cases in `sphsim/stability_suite.py`, criteria in "
              "`sphsim/post/stability.py`; `sphsim stability result.nc` checks one run).", "",
              "Criteria: the run finished; no NaN; no particle lost or beyond the boundary "

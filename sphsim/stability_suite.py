@@ -98,6 +98,11 @@ HARD_CASES = [
     HardCase("coarsest_still_water", "still water at the coarsest dx the case accepts (depth "
              "/ 4), 45 s", "hydrostatic.yaml", ["solver.dx=0.125", "solver.end_time=45"],
              ["solver.dx=0.125", "solver.end_time=45"], expect="stable_or_caught"),
+    HardCase("coarsest_still_water_settled", "the coarsest still water, started after a 1 s "
+             "settling pre-run (solver.settle_time)", "hydrostatic.yaml",
+             ["solver.dx=0.125", "solver.end_time=45", "solver.settle_time=1.0"],
+             ["solver.dx=0.125", "solver.end_time=45", "solver.settle_time=1.0"],
+             expect="stable_or_caught"),
     HardCase("coarsest_sway", "sway of the rectangle at the coarsest dx the sway block accepts "
              "(T / 2)", "sway_rectangle.yaml", ["sway.draft_cells=2"] + SWAY_OUT,
              ["sway.draft_cells=2", "sway.cycles=2"] + SWAY_OUT, expect="stable_or_caught"),

@@ -69,10 +69,12 @@ def main(argv=None):
             rows.append({**{k: so.timers[k] - before[k] for k in so.timers}, "step": total})
         n = st.particles.n
     print(f"{Path(a.case).name} dx={a.dx} threads={a.threads}: {n} particles, {a.steps} steps "
-          f"from t = {t0_sim:.3g} s, medians per step")
+          f"from t = {t0_sim:.3g} s; per step: median (mean, which counts the occasional AMG "
+          f"rebuild)")
     for k in rows[0]:
         v = np.median([r[k] for r in rows])
-        print(f"  {k:13s} {1e3 * v:8.2f} ms  {1e9 * v / n:8.1f} ns/particle")
+        mu = np.mean([r[k] for r in rows])
+        print(f"  {k:13s} {1e3 * v:8.2f} ms ({1e3 * mu:8.2f})  {1e9 * v / n:8.1f} ns/particle")
 
 
 if __name__ == "__main__":

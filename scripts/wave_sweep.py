@@ -1,0 +1,143 @@
+"""Wave-tank sweep over kh (issue 3): for each kh the tank, gauges and damping layer are sized
+from the wave length L of that kh (depth h = 0.5 m as cases/wave_tank.yaml), so every wave
+gets the same test: gauges every L/2 from x = 1.1 m (two depths off the paddle) over four
+wave lengths, two wave lengths of clear water beyond the last gauge, a damping layer one wave
+length long; the run lasts until the wave reflected from the start of the layer could reach
+the last gauge. H = min(0.05 m, 0.04 L) (H/L at most 0.04, below the steep-wave range).
+One table of first-gauge height error, decay per wave length, reflection and cost against kh:
+docs/validation/wave_sweep.{md,csv,json}. Runs one after another (resumable: done points are
+kept in the JSON unless --again).
+
+Usage: python scripts/wave_sweep.py [--kh 3.0 1.6 1.2] [--dx 0.01] [--scheme isph] [--again]
+Cost (ISPH, dx = 0.01, 2 threads): about 7 min at kh = 3, 14 min at 1.6, 18 min at 1.2;
+kh = 0.8 needs a 31 m tank (155,000 particles, about an hour) and kh = 0.5 one of 50 m.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+DOC = ROOT / "docs" / "validation"
+DEPTH = 0.5
+X_FIRST = 1.1
+
+
+def overrides(kh: float, dx: float, scheme: str, out: str) -> list[str]:
+    from sphsim.theory import group_speed, omega_from_k
+    k = kh / DEPTH
+    L = 2 * math.pi / k
+    omega = float(omega_from_k(k, DEPTH))
+    cg = float(group_speed(omega, DEPTH))
+    H = min(0.05, 0.04 * L)
+    gauges = [round(X_FIRST + 0.5 * L * i, 4) for i in range(9)]
+    layer_start = gauges[-1] + 2 * L
+    length = round(layer_start + L, 3)
+    T = 2 * math.pi / omega
+    end = (2 * layer_start - gauges[-1]) / cg + T
+    return [f"wavemaker.kh={kh}", "wavemaker.period=null", f"wavemaker.wave_height={H:.4f}",
+            f"domain.length={length}", f"fluid[0].x=[0,{length}]", f"damping.length={L:.3f}",
+            f"probes.gauges=[{','.join(f'{g:g}' for g in gauges)}]",
+            f"probes.points=[[{gauges[2]:g},0.35]]", f"solver.dx={dx}",
+            f"solver.scheme={scheme}", f"solver.end_time={end:.2f}",
+            "output.snapshot_interval=2.0", f"output.path={out}"]
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--kh", nargs="*", type=float, default=[3.0, 1.6, 1.2])
+    ap.add_argument("--dx", type=float, default=0.01)
+    ap.add_argument("--scheme", default="isph", choices=["wcsph", "isph"])
+    ap.add_argument("--again", action="store_true")
+    ap.add_argument("--work", default=str(ROOT / "out" / "wave_sweep"))
+    a = ap.parse_args(argv)
+    work = Path(a.work)
+    work.mkdir(parents=True, exist_ok=True)
+    store = DOC / "wave_sweep.json"
+    rows = json.loads(store.read_text()) if store.exists() else []
+    for kh in a.kh:
+        key = (kh, a.dx, a.scheme)
+        if not a.again and any((r["kh"], r["dx"], r["scheme"]) == key for r in rows):
+            continue
+        out = str(work / f"kh{kh:g}_{a.scheme}_{a.dx:g}.nc")
+        sets = overrides(kh, a.dx, a.scheme, out)
+        cmd = [sys.executable, "-m", "sphsim.cli", "run", str(ROOT / "cases" / "wave_tank.yaml"),
+               "--overwrite", "--quiet"] + [x for s in sets for x in ("--set", s)]
+        print(f"running kh = {kh:g} ({a.scheme}, dx = {a.dx:g})", flush=True)
+        t0 = time.perf_counter()
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        wall = time.perf_counter() - t0
+        if p.returncode != 0:
+            print(f"  failed: {p.stderr[-1500:]}", flush=True)
+            continue
+        from sphsim.post.result import open_result
+        from sphsim.post.waves import wave_analysis
+        r = open_result(out)
+        w = wave_analysis(r)
+        steps = int(r.series["step"].values[-1])
+        r.close()
+        fg = w.get("first_gauge") or {}
+        clean = [g for g in w["gauges"] if g.get("window_ok") and math.isfinite(g.get("H1", math.nan))]
+        row = {"kh": kh, "dx": a.dx, "scheme": a.scheme, "period": w["period"],
+               "wavelength": w["wavelength"], "H": w["H_target"], "H_over_dx": w["H_over_dx"],
+               "first_gauge_error": fg.get("H_error", math.nan),
+               "decay_per_wavelength": w.get("decay_per_wavelength", math.nan),
+               "decay_span_wavelengths": w.get("decay_span_wavelengths", math.nan),
+               "K_r": (w.get("reflection") or {}).get("K_r", math.nan),
+               "clean_gauges": len(clean), "gauges": len(w["gauges"]),
+               "errors": [g.get("H_error", math.nan) for g in w["gauges"]],
+               "steps": steps, "wall_s": wall, "particles": None,
+               "measured": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+               "command": "python scripts/wave_sweep.py " + " ".join(argv)}
+        for ln in p.stdout.splitlines() + p.stderr.splitlines():
+            if "particle-steps/s" in ln and "steps in" in ln:
+                row["run_line"] = ln.strip()
+        rows = [q for q in rows if (q["kh"], q["dx"], q["scheme"]) != key] + [row]
+        rows.sort(key=lambda q: (q["scheme"], q["dx"], q["kh"]))
+        store.write_text(json.dumps(rows, indent=1))
+        write(rows)
+        print(f"  first gauge {100 * row['first_gauge_error']:+.1f}%, decay "
+              f"{100 * row['decay_per_wavelength']:.1f}%/L, K_r {row['K_r']:.3f}, "
+              f"{wall:.0f} s", flush=True)
+    return 0
+
+
+def write(rows):
+    keys = ["scheme", "dx", "kh", "period", "wavelength", "H", "H_over_dx", "first_gauge_error",
+            "decay_per_wavelength", "decay_span_wavelengths", "K_r", "clean_gauges", "steps",
+            "wall_s", "measured"]
+    with open(DOC / "wave_sweep.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
+    lines = ["# Wave tank against kh", "",
+             "Made by `python scripts/wave_sweep.py` (each row's own command in "
+             "wave_sweep.json; tank, gauges and layer sized from each kh's wave length, see the "
+             "script's docstring). Targets (issue 3): first-gauge height within 3% of Biesel "
+             "at H/dx >= 10, decay below 3% per wave length over four wave lengths, K_r below "
+             "5%. Wall times: one run at a time on the 2-core machine, 2 threads.", "",
+             "| scheme | dx [m] | kh | T [s] | L [m] | H [m] | H/dx | first gauge | decay / L "
+             "(over) | K_r | gauges with a clean window | steps | wall [s] | per-gauge error |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        errs = " ".join(f"{100 * e:+.1f}" for e in r["errors"])
+        lines.append(
+            f"| {r['scheme']} | {r['dx']:g} | {r['kh']:g} | {r['period']:.3f} | "
+            f"{r['wavelength']:.2f} | {r['H']:.3f} | {r['H_over_dx']:.1f} | "
+            f"{100 * r['first_gauge_error']:+.1f}% | {100 * r['decay_per_wavelength']:.1f}% "
+            f"({r['decay_span_wavelengths']:.1f} L) | {r['K_r']:.3f} | {r['clean_gauges']} of "
+            f"{r['gauges']} | {r['steps']} | {r['wall_s']:.0f} | {errs} |")
+    (DOC / "wave_sweep.md").write_text("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

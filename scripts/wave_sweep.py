@@ -1,8 +1,9 @@
 """Wave-tank sweep over kh (issue 3): for each kh the tank, gauges and damping layer are sized
 from the wave length L of that kh (depth h = 0.5 m as cases/wave_tank.yaml), so every wave
 gets the same test: gauges every L/2 from x = 1.1 m (two depths off the paddle) over four
-wave lengths, two wave lengths of clear water beyond the last gauge, a damping layer one wave
-length long; the run lasts until the wave reflected from the start of the layer could reach
+wave lengths and one more L/4 past the last (the pair for the reflection analysis of Goda &
+Suzuki 1976, which needs a spacing other than a multiple of L/2), two wave lengths of clear
+water beyond the last of the grid, a damping layer one wave length long; the run lasts until the wave reflected from the start of the layer could reach
 the last gauge. H = min(0.05 m, 0.04 L) (H/L at most 0.04, below the steep-wave range).
 One table of first-gauge height error, decay per wave length, reflection and cost against kh:
 docs/validation/wave_sweep.{md,csv,json}. Runs one after another (resumable: done points are
@@ -40,9 +41,10 @@ def overrides(kh: float, dx: float, scheme: str, out: str) -> list[str]:
     H = min(0.05, 0.04 * L)
     gauges = [round(X_FIRST + 0.5 * L * i, 4) for i in range(9)]
     layer_start = gauges[-1] + 2 * L
+    gauges.append(round(gauges[-1] + 0.25 * L, 4))  # a pair 0.25 L apart for Goda & Suzuki
     length = round(layer_start + L, 3)
     T = 2 * math.pi / omega
-    end = (2 * layer_start - gauges[-1]) / cg + T
+    end = (2 * layer_start - gauges[-2]) / cg + T
     return [f"wavemaker.kh={kh}", "wavemaker.period=null", f"wavemaker.wave_height={H:.4f}",
             f"domain.length={length}", f"fluid[0].x=[0,{length}]", f"damping.length={L:.3f}",
             f"probes.gauges=[{','.join(f'{g:g}' for g in gauges)}]",

@@ -30,12 +30,13 @@ def test_sweep_tank_is_sized_from_the_wave_length(kh, tmp_path):
     L = 2 * math.pi / float(wavenumber(wm.omega, 0.5))
     assert wm.wavelength == pytest.approx(L, rel=1e-6)
     g = list(case.probes.gauges)
-    assert g[0] - wm.x >= 2 * 0.5 and len(g) == 9
-    assert g[-1] - g[0] == pytest.approx(4 * L, rel=1e-3)
+    assert g[0] - wm.x >= 2 * 0.5 and len(g) == 10
+    assert g[8] - g[0] == pytest.approx(4 * L, rel=1e-3)
+    assert g[9] - g[8] == pytest.approx(0.25 * L, rel=1e-3)
     start, _ = resolve_damping(case, wm)[:2]
-    assert start - g[-1] == pytest.approx(2 * L, rel=1e-2)
+    assert start - g[8] == pytest.approx(2 * L, rel=1e-2)
     assert case.damping.length == pytest.approx(L, rel=1e-3)
     assert wm.H <= 0.04 * L + 1e-4  # H is written to 4 decimals
     cg = float(group_speed(wm.omega, 0.5))
-    arrive = wm.ramp_time + (g[-1] - wm.x) / cg + 2 * wm.period
+    arrive = wm.ramp_time + (g[8] - wm.x) / cg + 2 * wm.period
     assert case.solver.end_time > arrive

@@ -3,8 +3,8 @@ from the wave length L of that kh (depth h = 0.5 m as cases/wave_tank.yaml), so 
 gets the same test: gauges every L/2 from x = 1.1 m (two depths off the paddle) over four
 wave lengths and one more L/4 past the last (the pair for the reflection analysis of Goda &
 Suzuki 1976, which needs a spacing other than a multiple of L/2), two wave lengths of clear
-water beyond the last of the grid, a damping layer one wave length long; the run lasts until the wave reflected from the start of the layer could reach
-the last gauge. H = min(0.05 m, 0.04 L) (H/L at most 0.04, below the steep-wave range).
+water beyond the last of the grid, a damping layer one wave length long; the run lasts three periods past the time the wave reflected from the start of
+the layer could reach the last gauge of the grid (the reflection pair is fitted over those). H = min(0.05 m, 0.04 L) (H/L at most 0.04, below the steep-wave range).
 One table of first-gauge height error, decay per wave length, reflection and cost against kh:
 docs/validation/wave_sweep.{md,csv,json}. Runs one after another (resumable: done points are
 kept in the JSON unless --again).
@@ -44,7 +44,7 @@ def overrides(kh: float, dx: float, scheme: str, out: str) -> list[str]:
     gauges.append(round(gauges[-1] + 0.25 * L, 4))  # a pair 0.25 L apart for Goda & Suzuki
     length = round(layer_start + L, 3)
     T = 2 * math.pi / omega
-    end = (2 * layer_start - gauges[-2]) / cg + T
+    end = (2 * layer_start - gauges[-2]) / cg + 3 * T  # three periods of the reflected wave
     return [f"wavemaker.kh={kh}", "wavemaker.period=null", f"wavemaker.wave_height={H:.4f}",
             f"domain.length={length}", f"fluid[0].x=[0,{length}]", f"damping.length={L:.3f}",
             f"probes.gauges=[{','.join(f'{g:g}' for g in gauges)}]",
@@ -60,12 +60,19 @@ def main(argv=None):
     ap.add_argument("--dx", type=float, default=0.01)
     ap.add_argument("--scheme", default="isph", choices=["wcsph", "isph"])
     ap.add_argument("--again", action="store_true")
+    ap.add_argument("--reanalyse", action="store_true",
+                    help="recompute the stored rows from their result files, run nothing")
     ap.add_argument("--work", default=str(ROOT / "out" / "wave_sweep"))
     a = ap.parse_args(argv)
     work = Path(a.work)
     work.mkdir(parents=True, exist_ok=True)
     store = DOC / "wave_sweep.json"
     rows = json.loads(store.read_text()) if store.exists() else []
+    if a.reanalyse:
+        rows = [analyse(r["file"], r) if Path(r.get("file", "")).exists() else r for r in rows]
+        store.write_text(json.dumps(rows, indent=1))
+        write(rows)
+        return 0
     for kh in a.kh:
         key = (kh, a.dx, a.scheme)
         if not a.again and any((r["kh"], r["dx"], r["scheme"]) == key for r in rows):
@@ -81,25 +88,10 @@ def main(argv=None):
         if p.returncode != 0:
             print(f"  failed: {p.stderr[-1500:]}", flush=True)
             continue
-        from sphsim.post.result import open_result
-        from sphsim.post.waves import wave_analysis
-        r = open_result(out)
-        w = wave_analysis(r)
-        steps = int(r.series["step"].values[-1])
-        r.close()
-        fg = w.get("first_gauge") or {}
-        clean = [g for g in w["gauges"] if g.get("window_ok") and math.isfinite(g.get("H1", math.nan))]
-        row = {"kh": kh, "dx": a.dx, "scheme": a.scheme, "period": w["period"],
-               "wavelength": w["wavelength"], "H": w["H_target"], "H_over_dx": w["H_over_dx"],
-               "first_gauge_error": fg.get("H_error", math.nan),
-               "decay_per_wavelength": w.get("decay_per_wavelength", math.nan),
-               "decay_span_wavelengths": w.get("decay_span_wavelengths", math.nan),
-               "K_r": (w.get("reflection") or {}).get("K_r", math.nan),
-               "clean_gauges": len(clean), "gauges": len(w["gauges"]),
-               "errors": [g.get("H_error", math.nan) for g in w["gauges"]],
-               "steps": steps, "wall_s": wall, "particles": None,
-               "measured": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
-               "command": "python scripts/wave_sweep.py " + " ".join(argv)}
+        row = analyse(out, {"kh": kh, "dx": a.dx, "scheme": a.scheme, "wall_s": wall,
+                            "measured": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+                            "command": "python scripts/wave_sweep.py " + " ".join(argv),
+                            "file": out})
         for ln in p.stdout.splitlines() + p.stderr.splitlines():
             if "particle-steps/s" in ln and "steps in" in ln:
                 row["run_line"] = ln.strip()
@@ -111,6 +103,31 @@ def main(argv=None):
               f"{100 * row['decay_per_wavelength']:.1f}%/L, K_r {row['K_r']:.3f}, "
               f"{wall:.0f} s", flush=True)
     return 0
+
+
+def analyse(out: str, row: dict) -> dict:
+    """The table row of one finished run (the analysis of `sphsim postprocess`)."""
+    from sphsim.post.result import open_result
+    from sphsim.post.waves import wave_analysis
+    r = open_result(out)
+    w = wave_analysis(r)
+    steps = int(r.series["step"].values[-1])
+    r.close()
+    fg = w.get("first_gauge") or {}
+    clean = [g for g in w["gauges"] if g.get("window_ok") and math.isfinite(g.get("H1", math.nan))]
+    refl = w.get("reflection") or {}
+    return {**row, "period": w["period"], "wavelength": w["wavelength"], "H": w["H_target"],
+            "H_over_dx": w["H_over_dx"], "first_gauge_error": fg.get("H_error", math.nan),
+            "decay_per_wavelength": w.get("decay_per_wavelength", math.nan),
+            "decay_span_wavelengths": w.get("decay_span_wavelengths", math.nan),
+            "K_r": refl.get("K_r", math.nan), "K_r_window": refl.get("window"),
+            "clean_gauges": len(clean), "gauges": len(w["gauges"]),
+            "errors": [g.get("H_error", math.nan) for g in w["gauges"]], "steps": steps}
+
+
+def _win(r) -> str:
+    w = r.get("K_r_window")
+    return f" ({w[0]:.1f}-{w[1]:.1f} s)" if w else ""
 
 
 def write(rows):
@@ -126,7 +143,13 @@ def write(rows):
              "wave_sweep.json; tank, gauges and layer sized from each kh's wave length, see the "
              "script's docstring). Targets (issue 3): first-gauge height within 3% of Biesel "
              "at H/dx >= 10, decay below 3% per wave length over four wave lengths, K_r below "
-             "5%. Wall times: one run at a time on the 2-core machine, 2 threads.", "",
+             "5%. Wall times: one run at a time on the 2-core machine, 2 threads. K_r by "
+             "Goda & Suzuki (1976) from the pair of gauges within two wave lengths of the "
+             "layer, fitted over one common window, the last three periods (in brackets); "
+             "the kh = 1.6 run ended 1.2 s after the reflected wave could first reach the "
+             "pair, so its K_r covers only part of the reflected train. Decay: exponential "
+             "fit over every gauge two depths or more from the paddle (their own windows).",
+             "",
              "| scheme | dx [m] | kh | T [s] | L [m] | H [m] | H/dx | first gauge | decay / L "
              "(over) | K_r | gauges with a clean window | steps | wall [s] | per-gauge error |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -136,8 +159,8 @@ def write(rows):
             f"| {r['scheme']} | {r['dx']:g} | {r['kh']:g} | {r['period']:.3f} | "
             f"{r['wavelength']:.2f} | {r['H']:.3f} | {r['H_over_dx']:.1f} | "
             f"{100 * r['first_gauge_error']:+.1f}% | {100 * r['decay_per_wavelength']:.1f}% "
-            f"({r['decay_span_wavelengths']:.1f} L) | {r['K_r']:.3f} | {r['clean_gauges']} of "
-            f"{r['gauges']} | {r['steps']} | {r['wall_s']:.0f} | {errs} |")
+            f"({r['decay_span_wavelengths']:.1f} L) | {r['K_r']:.3f}{_win(r)} | {r['clean_gauges']} of "
+            f"{r['gauges']} | {r['steps']} | {r['wall_s']:.0f}{' (' + r['note'] + ')' if r.get('note') else ''} | {errs} |")
     (DOC / "wave_sweep.md").write_text("\n".join(lines) + "\n")
 
 

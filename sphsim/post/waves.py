@@ -107,12 +107,19 @@ def wave_analysis(res, window=None) -> dict:
         alpha = -np.polyfit(xs, np.log(Hs), 1)[0]
         out["decay_per_wavelength"] = float(1 - math.exp(-alpha * wm.wavelength))
         out["decay_span_wavelengths"] = float((xs[-1] - xs[0]) / wm.wavelength)
-    near = [r for r in ok if r["x"] >= x_end - 2 * wm.wavelength]
+    near = [r for r in ok if r["x"] >= x_end - 2.01 * wm.wavelength]
     if len(near) >= 2:
-        Kr, I, R = reflection([r["x"] for r in near], [complex(r["Z_re"], r["Z_im"]) for r in near],
-                              k)
+        # Goda & Suzuki need simultaneous records with the reflected wave in them: one common
+        # window, the last three periods of the run (or the given window), for the pair
+        t0, t1 = window if window is not None else (max(t_end - 3 * T, 0.0), t_end)
+        Z = []
+        for r in near:
+            mm = (t >= t0) & (t <= t1) & np.isfinite(ser[f"eta_{r['gauge']}"].values)
+            _, a, b, _ = harmonic_fit(t[mm], ser[f"eta_{r['gauge']}"].values[mm], omega)
+            Z.append(complex(a[0], b[0]))
+        Kr, I, R = reflection([r["x"] for r in near], Z, k)
         out["reflection"] = {"K_r": Kr, "incident_amplitude": I, "reflected_amplitude": R,
-                             "gauges": [r["gauge"] for r in near]}
+                             "gauges": [r["gauge"] for r in near], "window": [t0, t1]}
     probes = []
     for j, (xp, yp) in enumerate(case.probes.points):
         m = (t >= (wm.ramp_time + (xp - wm.x) / cg + 2 * T)) & np.isfinite(

@@ -10,6 +10,7 @@ docs/validation/wave_sweep.{md,csv,json}. Runs one after another (resumable: don
 kept in the JSON unless --again).
 
 Usage: python scripts/wave_sweep.py [--kh 3.0 1.6 1.2] [--dx 0.01] [--scheme isph] [--again]
+       [--second-order]   (Madsen's 1971 second-order stroke, wavemaker.second_order; its own rows)
 Cost (ISPH, dx = 0.01, 2 threads): about 7 min at kh = 3, 14 min at 1.6, 18 min at 1.2;
 kh = 0.8 needs a 31 m tank (155,000 particles, about an hour) and kh = 0.5 one of 50 m.
 """
@@ -32,7 +33,7 @@ DEPTH = 0.5
 X_FIRST = 1.1
 
 
-def overrides(kh: float, dx: float, scheme: str, out: str) -> list[str]:
+def overrides(kh: float, dx: float, scheme: str, out: str, second_order: bool = False) -> list[str]:
     from sphsim.theory import group_speed, omega_from_k
     k = kh / DEPTH
     L = 2 * math.pi / k
@@ -50,7 +51,8 @@ def overrides(kh: float, dx: float, scheme: str, out: str) -> list[str]:
             f"probes.gauges=[{','.join(f'{g:g}' for g in gauges)}]",
             f"probes.points=[[{gauges[2]:g},0.35]]", f"solver.dx={dx}",
             f"solver.scheme={scheme}", f"solver.end_time={end:.2f}",
-            "output.snapshot_interval=2.0", f"output.path={out}"]
+            "output.snapshot_interval=2.0", f"output.path={out}"] + (
+                ["wavemaker.second_order=true"] if second_order else [])
 
 
 def main(argv=None):
@@ -60,6 +62,8 @@ def main(argv=None):
     ap.add_argument("--dx", type=float, default=0.01)
     ap.add_argument("--scheme", default="isph", choices=["wcsph", "isph"])
     ap.add_argument("--again", action="store_true")
+    ap.add_argument("--second-order", action="store_true",
+                    help="Madsen's second-order stroke correction (wavemaker.second_order)")
     ap.add_argument("--reanalyse", action="store_true",
                     help="recompute the stored rows from their result files, run nothing")
     ap.add_argument("--work", default=str(ROOT / "out" / "wave_sweep"))
@@ -74,11 +78,12 @@ def main(argv=None):
         write(rows)
         return 0
     for kh in a.kh:
-        key = (kh, a.dx, a.scheme)
-        if not a.again and any((r["kh"], r["dx"], r["scheme"]) == key for r in rows):
+        key = (kh, a.dx, a.scheme, a.second_order)
+        if not a.again and any(_key(r) == key for r in rows):
             continue
-        out = str(work / f"kh{kh:g}_{a.scheme}_{a.dx:g}.nc")
-        sets = overrides(kh, a.dx, a.scheme, out)
+        tag = "_madsen" if a.second_order else ""
+        out = str(work / f"kh{kh:g}_{a.scheme}_{a.dx:g}{tag}.nc")
+        sets = overrides(kh, a.dx, a.scheme, out, a.second_order)
         cmd = [sys.executable, "-m", "sphsim.cli", "run", str(ROOT / "cases" / "wave_tank.yaml"),
                "--overwrite", "--quiet"] + [x for s in sets for x in ("--set", s)]
         print(f"running kh = {kh:g} ({a.scheme}, dx = {a.dx:g})", flush=True)
@@ -88,21 +93,26 @@ def main(argv=None):
         if p.returncode != 0:
             print(f"  failed: {p.stderr[-1500:]}", flush=True)
             continue
-        row = analyse(out, {"kh": kh, "dx": a.dx, "scheme": a.scheme, "wall_s": wall,
+        row = analyse(out, {"kh": kh, "dx": a.dx, "scheme": a.scheme,
+                            "second_order": a.second_order, "wall_s": wall,
                             "measured": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
                             "command": "python scripts/wave_sweep.py " + " ".join(argv),
                             "file": out})
         for ln in p.stdout.splitlines() + p.stderr.splitlines():
             if "particle-steps/s" in ln and "steps in" in ln:
                 row["run_line"] = ln.strip()
-        rows = [q for q in rows if (q["kh"], q["dx"], q["scheme"]) != key] + [row]
-        rows.sort(key=lambda q: (q["scheme"], q["dx"], q["kh"]))
+        rows = [q for q in rows if _key(q) != key] + [row]
+        rows.sort(key=lambda q: (q["scheme"], q["dx"], q["kh"], q.get("second_order", False)))
         store.write_text(json.dumps(rows, indent=1))
         write(rows)
         print(f"  first gauge {100 * row['first_gauge_error']:+.1f}%, decay "
               f"{100 * row['decay_per_wavelength']:.1f}%/L, K_r {row['K_r']:.3f}, "
               f"{wall:.0f} s", flush=True)
     return 0
+
+
+def _key(r: dict) -> tuple:
+    return (r["kh"], r["dx"], r["scheme"], bool(r.get("second_order", False)))
 
 
 def analyse(out: str, row: dict) -> dict:
@@ -131,7 +141,7 @@ def _win(r) -> str:
 
 
 def write(rows):
-    keys = ["scheme", "dx", "kh", "period", "wavelength", "H", "H_over_dx", "first_gauge_error",
+    keys = ["scheme", "dx", "kh", "second_order", "period", "wavelength", "H", "H_over_dx", "first_gauge_error",
             "decay_per_wavelength", "decay_span_wavelengths", "K_r", "clean_gauges", "steps",
             "wall_s", "measured"]
     with open(DOC / "wave_sweep.csv", "w", newline="") as f:
@@ -150,13 +160,14 @@ def write(rows):
              "pair, so its K_r covers only part of the reflected train. Decay: exponential "
              "fit over every gauge two depths or more from the paddle (their own windows).",
              "",
-             "| scheme | dx [m] | kh | T [s] | L [m] | H [m] | H/dx | first gauge | decay / L "
+             "| scheme | dx [m] | kh | stroke | T [s] | L [m] | H [m] | H/dx | first gauge | decay / L "
              "(over) | K_r | gauges with a clean window | steps | wall [s] | per-gauge error |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         errs = " ".join(f"{100 * e:+.1f}" for e in r["errors"])
         lines.append(
-            f"| {r['scheme']} | {r['dx']:g} | {r['kh']:g} | {r['period']:.3f} | "
+            f"| {r['scheme']} | {r['dx']:g} | {r['kh']:g} | "
+            f"{'Madsen' if r.get('second_order') else 'linear'} | {r['period']:.3f} | "
             f"{r['wavelength']:.2f} | {r['H']:.3f} | {r['H_over_dx']:.1f} | "
             f"{100 * r['first_gauge_error']:+.1f}% | {100 * r['decay_per_wavelength']:.1f}% "
             f"({r['decay_span_wavelengths']:.1f} L) | {r['K_r']:.3f}{_win(r)} | {r['clean_gauges']} of "

@@ -24,7 +24,7 @@ SHORT = ["wavemaker.period=0.82", "wavemaker.wave_height=0.042"]
 COARSE_TANK = ["domain.length=3.0", "fluid[0].x=[0,3.0]", "damping.length=1.2",
                "probes.gauges=[1.05,1.3]", "probes.points=[[1.05,0.3]]"]
 SWAY_OUT = ["output.snapshot_interval=0.25"]
-TALL = ["domain.height=8.0"]
+TALL = ["domain.height=14.0"]
 
 
 @dataclass
@@ -60,8 +60,12 @@ HARD_CASES = [
              "overturning jet", "dam_break.yaml",
              TALL + ["solver.dx=0.02", "solver.end_time=2.0", "output.snapshot_interval=0.05"],
              TALL + ["solver.dx=0.05", "solver.end_time=1.5", "output.snapshot_interval=0.05"],
-             note="tank raised from 3 m to 8 m: the run-up on the far wall passes 3 m at t = 1.2 s "
-                  "and its spray (ISPH, dx = 0.05) 6 m at t = 1.4 s; it would leave over the top"),
+             note="tank walls raised from 3 m to 14 m: the jet that runs up the far (free-slip) "
+                  "wall leaves it at 11.6 m/s (WCSPH, dx = 0.02, t = 0.8 s) and 14.7 m/s (ISPH, "
+                  "t = 0.9 s), above the front's 2 sqrt(g H) = 8.9 m/s, and its tip climbs to "
+                  "8.4 m (WCSPH) and 11.4 m (ISPH) by t = 2 s (runs in a 30 m tank, "
+                  "out/spray); with the 8 m walls of the last table 4 and 2 particles left "
+                  "over the top"),
     HardCase("steep_waves", "steep waves H/L = 0.06 (T = 1 s) for 30 periods (small: 6)", "wave_tank.yaml",
              STEEP + ["solver.dx=0.02", "solver.end_time=30", "output.snapshot_interval=1"],
              STEEP + COARSE_TANK + ["solver.dx=0.04", "solver.end_time=6",

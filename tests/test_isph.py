@@ -91,6 +91,21 @@ def test_pressure_solver_converges_and_reuses_its_hierarchy(system, amg):
         assert ps.stats["iterations"] < 20
 
 
+
+@pytest.mark.parametrize("amg", ["smoothed_aggregation", "ruge_stuben"])
+def test_vcycle_preconditioner_is_symmetric(system, amg):
+    """CG needs a symmetric preconditioner: u . M v = v . M u for the V-cycle with a forward
+    sweep before and a backward one after (a forward sweep on both sides gives an error of
+    the order of the products themselves)."""
+    s, parts, code = system
+    A, _ = _assemble(s, parts, code, 0.0, -9810.0, np.zeros(parts.n))
+    opts = load_case(CASES / "hydrostatic.yaml", [f"solver.isph.amg={amg}"]).solver.isph
+    ps = PressureSolver(opts)
+    ps._build(A)
+    rng = np.random.default_rng(3)
+    u, v = rng.standard_normal((2, A.shape[0]))
+    a, b = u @ (ps.M @ v), v @ (ps.M @ u)
+    assert abs(a - b) <= 1e-10 * (abs(a) + abs(b))
 @pytest.fixture(scope="module")
 def still(tmp_path_factory):
     out = {}

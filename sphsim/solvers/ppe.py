@@ -242,6 +242,11 @@ def wall_reach(x, y, kind, cell, cell_start, nx, h, out):
                 break
 
 
+SMOOTHING = {"presmoother": ("gauss_seidel", {"sweep": "forward"}),
+             "postsmoother": ("gauss_seidel", {"sweep": "backward"})}
+"""The V-cycle's smoothers: a symmetric pair (see PressureSolver)."""
+
+
 class SolveFailed(RuntimeError):
     """The pressure solve did not converge, even with a fresh hierarchy and the fallback."""
 
@@ -259,10 +264,15 @@ class PressureSolver:
     hierarchies are fragile when the free surface fragments); when that fails too,
     `SolveFailed` says what happened.
 
-    pyamg's smoothed aggregation and Ruge-Stuben solvers default to symmetric Gauss-Seidel
-    smoothing, so the V-cycle is a symmetric preconditioner as CG requires. The stale
-    hierarchy is used as it is: replacing its fine matrix with `change_solve_matrix` would
-    reset the smoother to a forward sweep (pyamg 5.4), which is not symmetric."""
+    Smoothing: one forward Gauss-Seidel sweep before the coarse correction and one backward
+    sweep after it. With R = P^T (both pyamg solvers, symmetric A) and the backward sweep the
+    adjoint of the forward one, the V-cycle is a symmetric operator, as CG needs (Briggs,
+    Henson & McCormick 2000, ch. 10; Saad 2003, sec. 13.2), at half the sweeps of pyamg's
+    default symmetric sweeps before and after (for smoothed aggregation the default is block
+    Gauss-Seidel, which costs 2.6 times more per V-cycle on the wave tank's system:
+    docs/validation/amg.md). The stale hierarchy is used as it is: replacing its fine matrix
+    with `change_solve_matrix` would reset the smoother to a forward sweep on both sides
+    (pyamg 5.4), which is not symmetric."""
 
     def __init__(self, opts):
         self.kind = opts.amg
@@ -285,10 +295,11 @@ class PressureSolver:
         import pyamg
         t0 = time.perf_counter()
         if self.kind == "smoothed_aggregation":
-            ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=100)
+            ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=100,
+                                                   **SMOOTHING)
             M = ml.aspreconditioner(cycle="V")
         elif self.kind == "ruge_stuben":
-            ml = pyamg.ruge_stuben_solver(A, max_coarse=100)
+            ml = pyamg.ruge_stuben_solver(A, max_coarse=100, **SMOOTHING)
             M = ml.aspreconditioner(cycle="V")
         else:
             M = _jacobi(A)

@@ -4,11 +4,13 @@ noise (the loop total varies by 10-20% from run to run on a shared 2-core machin
 per-step medians by a few per cent).
 
 Usage: python scripts/profile_isph.py [--case cases/wave_tank.yaml] [--dx 0.01] [--steps 40]
-       [--threads 2] [--set KEY=VALUE ...] [--resume RESULT.nc]
+       [--threads 2] [--set KEY=VALUE ...] [--resume RESULT.nc] [--amg KIND] [--rtol R]
 
 The first steps of a run (still water, a fresh AMG hierarchy) are cheaper than those of a
 developed flow; --resume RESULT.nc profiles from the checkpoint of an earlier run instead (the
-case and --set overrides must be those of that run; the files are copied, not changed).
+case and --set overrides must be those of that run; the files are copied, not changed);
+--amg and --rtol switch the pressure solver's preconditioner and tolerance after the resume
+(solver.isph options cannot change on a resume).
 """
 
 from __future__ import annotations
@@ -33,6 +35,8 @@ def main(argv=None):
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--resume", default=None, help="result file whose checkpoint to start from")
+    ap.add_argument("--amg", default=None, choices=["smoothed_aggregation", "ruge_stuben", "none"])
+    ap.add_argument("--rtol", type=float, default=None)
     a = ap.parse_args(argv)
     import shutil
 
@@ -56,6 +60,10 @@ def main(argv=None):
             st, so = sim.state, sim.solver
             so.prepare(st)
             st.dt = so.stable_dt(st.particles, case.solver)
+        if a.amg:
+            so.pressure.kind, so.pressure.M = a.amg, None
+        if a.rtol:
+            so.pressure.rtol = a.rtol
         so.step(st, st.dt)
         rows = []
         t0_sim = st.t
@@ -68,7 +76,8 @@ def main(argv=None):
             total = time.perf_counter() - t0
             rows.append({**{k: so.timers[k] - before[k] for k in so.timers}, "step": total})
         n = st.particles.n
-    print(f"{Path(a.case).name} dx={a.dx} threads={a.threads}: {n} particles, {a.steps} steps "
+    print(f"{Path(a.case).name} dx={a.dx} threads={a.threads} amg={so.pressure.kind} rtol={so.pressure.rtol:g}: {n} "
+          f"particles, {a.steps} steps "
           f"from t = {t0_sim:.3g} s; per step: median (mean, which counts the occasional AMG "
           f"rebuild)")
     for k in rows[0]:

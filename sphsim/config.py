@@ -176,7 +176,7 @@ class ISPH(_Model):
         0.0, "", "weight of the density-invariant source (Shao & Lo 2003) added to the "
                  "divergence-free one (0: divergence-free only)")
     amg: Literal["smoothed_aggregation", "ruge_stuben", "none"] = _f(
-        "smoothed_aggregation", "", "pyamg preconditioner of CG (none: Jacobi)")
+        "ruge_stuben", "", "pyamg preconditioner of CG (none: Jacobi)")
     rtol: Annotated[Float, Field(gt=0, lt=1)] = _f(1e-6, "", "CG relative residual tolerance")
     max_iterations: Annotated[Int, Field(ge=1, le=100000)] = _f(
         500, "", "CG iterations before the solve counts as failed")

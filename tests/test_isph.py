@@ -256,3 +256,11 @@ def test_isph_resumes_from_a_checkpoint(tmp_path):
     assert A.series["step"].values[-1] == B.series["step"].values[-1]
     A.close()
     B.close()
+
+
+def test_pressure_solver_keeps_blas_to_one_thread(system):
+    """The AMG coarse solves call BLAS; its idle threads would spin on numba's cores."""
+    from threadpoolctl import threadpool_info
+    PressureSolver(load_case(CASES / "hydrostatic.yaml").solver.isph)
+    blas = [i for i in threadpool_info() if i["user_api"] == "blas"]
+    assert blas and all(i["num_threads"] == 1 for i in blas)

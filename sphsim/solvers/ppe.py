@@ -275,6 +275,7 @@ class PressureSolver:
     (pyamg 5.4), which is not symmetric."""
 
     def __init__(self, opts):
+        _single_thread_blas()
         self.kind = opts.amg
         self.rtol = opts.rtol
         self.maxiter = opts.max_iterations
@@ -360,6 +361,18 @@ class PressureSolver:
                 self.M = None
             self.age += 1
         return x
+
+
+def _single_thread_blas():
+    """Limit BLAS to one thread for the rest of the process. Its only calls here are the dense
+    solves on the coarsest AMG level (at most 100 unknowns); OpenBLAS's idle threads spin after
+    each and take the cores from numba's loops (threadpoolctl limits the libraries loaded at the
+    call, so scipy's and pyamg's are imported first): the ISPH dam break (dx = 0.02, Ruge-Stuben)
+    ran 49 ms a step with OpenBLAS's two threads, 32 ms with one (docs/validation/amg.md)."""
+    import pyamg  # noqa: F401  (loads scipy's own OpenBLAS, which numpy's import does not)
+    import scipy.linalg  # noqa: F401
+    from threadpoolctl import threadpool_limits
+    threadpool_limits(limits=1, user_api="blas")
 
 
 def _jacobi(A):

@@ -13,10 +13,5 @@ sway:
   omega_prime: 1.0
 solver:
   scheme: wcsph
-  # with --set solver.scheme=isph: the density-invariant source beside the divergence-free one
-  # keeps the fluid's volume under the moving body (without it the lift fell from 0.98 to 0.75
-  # of the buoyancy over eight periods; docs/validation/sway.md)
-  isph:
-    density_invariant: 1.0
 output:
   path: sway_circle.nc

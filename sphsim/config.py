@@ -196,6 +196,10 @@ class ISPH(_Model):
     surface_offset: bool = _f(
         True, "", "free-surface particles carry the pressure of the half spacing between their "
                   "centres and the surface, rho g.n dx/2, instead of p = 0")
+    surface_guard: NonNeg = _f(
+        0.0, "dx", "a fluid particle whose pressure in the last step was above rho |g| times "
+                   "this depth is not taken as free surface, whatever the detection says "
+                   "(0: off; the sway block sets 3)")
     shifting: Shifting = Field(default_factory=Shifting, description="particle shifting")
     collision: Collision = Field(default_factory=Collision, description="collision control")
 

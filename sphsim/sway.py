@@ -18,8 +18,12 @@ Deep-water radiated waves have length L = 2 pi g / omega^2 and group speed c_g =
   divergence-free one (solver.isph.density_invariant), which holds the volume of the fluid
   next to the moving body: with the divergence-free source alone the mean lift fell from 0.98
   to 0.75 of the buoyancy over eight periods at dx = T / 10 (omega' = 1); with it, 0.976-0.985.
+  And the surface guard at 3 dx (solver.isph.surface_guard): the arc method flagged, for one
+  step, two fluid particles at the body's bottom corner where the flow separates (1.6-1.8 kPa,
+  8 dx deep), and their Dirichlet p = 0 swung the lift from 785 N to 540, 1345 and 213 N on
+  three steps; with the guard the burst is gone (a' -0.022 -> 0.011, b' 1.154 -> 1.122).
 Keys the case gives itself (domain, fluid, boundaries, damping, solver.dx, solver.end_time,
-solver.isph.density_invariant) are kept as given.
+solver.isph.density_invariant, solver.isph.surface_guard) are kept as given.
 """
 
 from __future__ import annotations
@@ -104,6 +108,7 @@ def expand_sway(data: dict) -> dict:
         isph = solver.setdefault("isph", {})
         if isinstance(isph, dict):
             isph.setdefault("density_invariant", 1.0)
+            isph.setdefault("surface_guard", 3.0)
     probes = out.setdefault("probes", {})
     if isinstance(probes, dict):
         probes.setdefault("boundary_forces", True)

@@ -264,3 +264,27 @@ def test_pressure_solver_keeps_blas_to_one_thread(system):
     PressureSolver(load_case(CASES / "hydrostatic.yaml").solver.isph)
     blas = [i for i in threadpool_info() if i["user_api"] == "blas"]
     assert blas and all(i["num_threads"] == 1 for i in blas)
+
+
+def test_surface_guard_keeps_a_deep_particle_interior(tmp_path):
+    """solver.isph.surface_guard: a particle the arc method flags is kept out of the Dirichlet
+    set when its last pressure says it lay deeper than the guard (here the top particle of
+    still water given the pressure of 3.5 dx of depth, against a guard of 3 dx)."""
+    counts = {}
+    for guard in (0.0, 3.0):
+        case = _case(tmp_path, "hydrostatic.yaml", "solver.dx=0.05",
+                     f"solver.isph.surface_guard={guard}")
+        sim = Simulation(case, overwrite=True)
+        s, st = sim.solver, sim.state
+        s.prepare(st)
+        st.dt = s.stable_dt(st.particles, case.solver)
+        s.step(st, st.dt)
+        n0 = s.n_surface
+        parts = st.particles
+        fl = np.flatnonzero(parts.kind == FLUID)
+        top = fl[np.argmax(parts.y[fl])]
+        parts.p[top] = case.physics.rho0 * 9.81 * 3.5 * 0.05
+        s.step(st, st.dt)
+        counts[guard] = (n0, s.n_surface)
+    assert counts[0.0][1] == counts[0.0][0]
+    assert counts[3.0][1] == counts[3.0][0] - 1

@@ -213,6 +213,8 @@ class ISPH:
             surface = fluid & (div_r < 1.5)
         else:
             surface = fluid & (ksum < 0.9)
+        if o.surface_guard > 0:
+            surface &= parts.p <= self.rho0 * self.g * o.surface_guard * self.dx
         surf8 = surface.astype(np.int8)
         near = np.zeros(n, np.int8)
         self.n_surface = int(surface.sum())

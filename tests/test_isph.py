@@ -207,6 +207,7 @@ def test_failed_pressure_solve_stops_the_run_with_a_diagnosis(tmp_path):
     res = Simulation(case, overwrite=True).run()
     assert res.status == "failed"
     assert "pressure solve did not converge" in res.diagnosis.what
+    assert "solver.isph.amg = ruge_stuben" in res.diagnosis.cause  # the other preconditioner
     r = open_result(tmp_path / "r.nc")
     assert r.status.startswith("failed: pressure solve")
     r.close()

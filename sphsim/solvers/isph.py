@@ -276,10 +276,12 @@ class ISPH:
         try:
             sol = self.pressure.solve(A, b, self.p_by_id)
         except SolveFailed as e:
+            other = ("smoothed_aggregation" if self.pressure.kind == "ruge_stuben"
+                     else "ruge_stuben")
             raise SolverDiverged(Diagnosis(
                 str(e), state.t, state.step, [], "the free surface fragmented or particles "
                 "clustered: lower solver.cfl, enable shifting and collision control, or try "
-                "solver.isph.amg = ruge_stuben")) from None
+                f"solver.isph.amg = {other}")) from None
         self.p_by_id = sol
         unknown = code >= 0
         pn[unknown] = sol[ids[unknown]]

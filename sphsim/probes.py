@@ -84,6 +84,11 @@ class Observers:
             from .motion import boundary_kinematics
             self.bodies = {b.name: self.moving.get(b.name, boundary_kinematics(b))
                            for b in case.boundaries}
+            if case.solver.scheme == "isph":
+                self.fields["force_time"] = (
+                    "s", "time the boundary forces of this row belong to: ISPH's come from the "
+                         "pressure solve of the step that ends at `time`, made at the positions "
+                         "and wall accelerations of its start")
             for t in self.tags:
                 for part, what in (("pressure", "pressure"), ("viscous", "viscous")):
                     for ax in "xy":
@@ -96,6 +101,14 @@ class Observers:
                                  f"point (at rest ({c[0]:g}, {c[1]:g}) m, moving with it), "
                                  f"counter-clockwise positive, {what} part")
                 if t in self.moving:
+                    for ax in "xy":
+                        self.fields[f"force_dynamic_{ax}_{t}"] = (
+                            "N m-1", f"{ax} pressure force per unit length of the fluid on '{t}' "
+                                     "with the still-water hydrostatic pressure rho0 |g| "
+                                     "(level - y)^+ taken out of every pair (terms/boundary_force.py): "
+                                     "free of the error a moving wall's particle layout gives the "
+                                     "pair sum of that background; the hydrostatic force itself "
+                                     "is not in it")
                     self.fields[f"power_{t}"] = (
                         "W m-1", f"power per unit length the moving '{t}' gives the fluid, "
                                  "-F . V (its integral is the work that may enter the fluid's energy)")
@@ -137,6 +150,8 @@ class Observers:
                                                                - wm.omega * state.t)
         if self.tags and solver is not None:
             f = solver.boundary_force
+            if "force_time" in self.fields:
+                row["force_time"] = solver.force_time
             for k, t in enumerate(p.tags):
                 if t not in self.tags:
                     continue
@@ -153,6 +168,8 @@ class Observers:
                         row[f"moment_{part}_{t}"] = float((rx * f[b][sel] - ry * f[a][sel]).sum())
                         mz += row[f"moment_{part}_{t}"]
                 if t in self.moving:
+                    row[f"force_dynamic_x_{t}"] = float(f["dx"][sel].sum())
+                    row[f"force_dynamic_y_{t}"] = float(f["dy"][sel].sum())
                     fx = row[f"force_pressure_x_{t}"] + row[f"force_viscous_x_{t}"]
                     fy = row[f"force_pressure_y_{t}"] + row[f"force_viscous_y_{t}"]
                     row[f"power_{t}"] = self.moving[t].power(fx, fy, mz, state.t)

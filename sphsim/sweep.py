@@ -167,32 +167,68 @@ def run_point(case_path: str, overrides: list[str], path: str, threads: int) -> 
     return analyse(path)
 
 
+def _watch_parent(parent: int, every: float = 2.0) -> None:
+    """Pool initializer: a worker whose parent sweep is gone (killed, even with SIGKILL)
+    exits instead of running its point on as an orphan."""
+    import threading
+    import time
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(every)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
 def _local(jobs, workers, threads, retries, report):
-    from concurrent.futures import ProcessPoolExecutor, as_completed
+    import signal
+    from concurrent.futures import ProcessPoolExecutor
     from multiprocessing import get_context
 
     results = {}
     attempts = {j["name"]: 0 for j in jobs}
-    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as ex:
-        def submit(j):
-            attempts[j["name"]] += 1
-            return ex.submit(run_point, j["case_path"], j["overrides"], j["path"], threads)
 
-        pending = {submit(j): j for j in jobs}
-        while pending:
-            fut = next(as_completed(pending))
-            j = pending.pop(fut)
-            try:
-                results[j["name"]] = dict(fut.result(), attempts=attempts[j["name"]])
+    def stop(signum, frame):
+        raise KeyboardInterrupt
+
+    old = signal.signal(signal.SIGTERM, stop)
+    ex = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"),
+                             initializer=_watch_parent, initargs=(os.getpid(),))
+    try:
+        return _local_loop(ex, jobs, threads, retries, report, results, attempts)
+    except BaseException:
+        for proc in list(getattr(ex, "_processes", {}).values()):
+            proc.terminate()
+        ex.shutdown(wait=False, cancel_futures=True)
+        raise
+    finally:
+        ex.shutdown(wait=True)
+        signal.signal(signal.SIGTERM, old)
+
+
+def _local_loop(ex, jobs, threads, retries, report, results, attempts):
+    from concurrent.futures import as_completed
+
+    def submit(j):
+        attempts[j["name"]] += 1
+        return ex.submit(run_point, j["case_path"], j["overrides"], j["path"], threads)
+
+    pending = {submit(j): j for j in jobs}
+    while pending:
+        fut = next(as_completed(pending))
+        j = pending.pop(fut)
+        try:
+            results[j["name"]] = dict(fut.result(), attempts=attempts[j["name"]])
+            report(j["name"], results[j["name"]])
+        except Exception as e:  # a failed run or a dead worker: retry, then report
+            if attempts[j["name"]] <= retries:
+                report(j["name"], {"status": "retrying", "message": str(e)})
+                pending[submit(j)] = j
+            else:
+                results[j["name"]] = {"status": "failed", "message": str(e),
+                                      "attempts": attempts[j["name"]]}
                 report(j["name"], results[j["name"]])
-            except Exception as e:  # a failed run or a dead worker: retry, then report
-                if attempts[j["name"]] <= retries:
-                    report(j["name"], {"status": "retrying", "message": str(e)})
-                    pending[submit(j)] = j
-                else:
-                    results[j["name"]] = {"status": "failed", "message": str(e),
-                                          "attempts": attempts[j["name"]]}
-                    report(j["name"], results[j["name"]])
     return results
 
 

@@ -189,3 +189,41 @@ def test_circle_section_rings_and_fluid_around_it():
         case_from_text(SWAY.replace("  draft: 0.2\n", "  section: circle\n  draft: 0.1\n"))
     with pytest.raises(CaseError, match="needs its draft"):
         case_from_text(SWAY.replace("  draft: 0.2\n", ""))
+
+
+def test_workers_do_not_outlive_a_killed_sweep(tmp_path):
+    """A sweep killed outright (SIGKILL: no handler runs) must not leave its pool workers
+    running their points as orphans on the workstation's cores (it did: two runs went on for
+    15 minutes after their sweep was killed)."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    script = tmp_path / "pool.py"
+    script.write_text(
+        "import os, time\n"
+        "from concurrent.futures import ProcessPoolExecutor\n"
+        "from multiprocessing import get_context\n"
+        "from sphsim.sweep import _watch_parent\n"
+        "if __name__ == '__main__':\n"
+        "    ex = ProcessPoolExecutor(1, mp_context=get_context('spawn'),\n"
+        "                             initializer=_watch_parent, initargs=(os.getpid(), 0.2))\n"
+        "    ex.submit(time.sleep, 120)\n"
+        "    print(list(ex._processes)[0], flush=True)\n"
+        "    time.sleep(120)\n")
+    parent = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True)
+    worker = int(parent.stdout.readline())
+    time.sleep(1.0)
+    assert os.path.exists(f"/proc/{worker}")
+    parent.send_signal(signal.SIGKILL)
+    parent.wait()
+    for _ in range(100):
+        if not os.path.exists(f"/proc/{worker}"):
+            break
+        time.sleep(0.1)
+    gone = not os.path.exists(f"/proc/{worker}")
+    if not gone:
+        os.kill(worker, signal.SIGKILL)
+    assert gone

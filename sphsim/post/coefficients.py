@@ -66,7 +66,12 @@ def sway_analysis(res, window=None) -> list[dict]:
     recorded, against the deep-water potential-flow reference of its section (rectangle, or half-immersed circle)
     (sphsim/potential.py). The window starts one period after the ramp and ends when the first
     waves reflected from the nearer end wall come back (deep-water group speed g / 2 omega),
-    or at the end of the run."""
+    or at the end of the run. The force fitted is the dynamic pressure part plus the viscous
+    part (the pressure part where a result predates the dynamic columns): see
+    terms/boundary_force.py for why the plain pair sum is not used. ISPH's forces are fitted at
+    the times they belong to (`force_time`, the start of their step): taken at the end of the
+    step, a pure inertia force would read as a damping of a omega^2 dt (measured on a submerged
+    circle at dx = 0.02 m: b 224 -> 71 kg m-1 s-1 of an added mass of 118 kg m-1)."""
     from .. import potential as pt
     case, ser = res.case, res.series
     g = case.g
@@ -88,12 +93,14 @@ def sway_analysis(res, window=None) -> list[dict]:
         gap = min(b.x[0], case.domain.length - b.x[1])
         t_back = 2 * gap / cg
         win = window or (mo.ramp + T, min(float(t[-1]), t_back))
-        F = ser[f"force_pressure_x_{b.name}"].values + ser[f"force_viscous_x_{b.name}"].values
+        part = "dynamic" if f"force_dynamic_x_{b.name}" in ser else "pressure"
+        F = ser[f"force_{part}_x_{b.name}"].values + ser[f"force_viscous_x_{b.name}"].values
         if not math.isfinite(area):
             continue  # a circle not floating half-immersed: no reference here
-        r = radiation_coefficients(t, F, mo.amplitude, mo.omega, win, rho, area, beam, g)
+        tf = ser["force_time"].values if "force_time" in ser else t
+        r = radiation_coefficients(tf, F, mo.amplitude, mo.omega, win, rho, area, beam, g)
         ref = pt.solve(section_of(b, draft), mo.omega, g)
-        r.update({"body": b.name, "beam": beam, "draft": draft, "section": b.shape,
+        r.update({"body": b.name, "force": part, "beam": beam, "draft": draft, "section": b.shape,
                   "reflection_returns_at": t_back,
                   "a_prime_potential": ref["a22_prime"], "b_prime_potential": ref["b22_prime"],
                   "irregular": ref["irregular"],

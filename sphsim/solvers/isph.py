@@ -127,7 +127,9 @@ class ISPH:
         self.force_loop = make_boundary_forces_renormalised(so.kernel, visc.model) if self.forces else None
         n = scene.particles.n
         self.boundary_force = {k: np.zeros(n if self.forces else 1)
-                               for k in ("px", "py", "vx", "vy")}
+                               for k in ("px", "py", "vx", "vy", "dx", "dy")}
+        self.force_time = 0.0  # the wall loads come from the pressure of the step from here
+        self.level = max(b.y[1] for b in case.fluid)
         self.pressure = PressureSolver(self.opts)
         self.damping = scene.damping
         self.motions = None
@@ -303,8 +305,10 @@ class ISPH:
             vn += dv
         if self.forces:
             f = self.boundary_force
+            self.force_time = state.t
             self.force_loop(x, y, u, v, rho, parts.p, m, kind, L, cell, cs, nx, h, self.c0,
-                            self.alpha, self.nu, f["px"], f["py"], f["vx"], f["vy"])
+                            self.alpha, self.nu, self.level, self.rho0 * abs(self.gy), f["px"],
+                            f["py"], f["vx"], f["vy"], f["dx"], f["dy"])
         x[fluid] += dt * un[fluid]
         y[fluid] += dt * vn[fluid]
         if self.solids.shape[0]:

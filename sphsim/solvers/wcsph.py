@@ -55,7 +55,7 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
 
     @nb.njit(cache=True, parallel=True)
     def rates(x, y, u, v, rho, p, m, kind, cell, cell_start, nx, h, c0, alpha, nu, delta,
-              gx, gy, rho0, B, gamma, ax, ay, drho, fpx, fpy, fvx, fvy):
+              gx, gy, rho0, B, gamma, level, rg, ax, ay, drho, fpx, fpy, fvx, fvy, fdx, fdy):
         n = x.size
         h2 = 4.0 * h * h
         eta2 = 0.01 * h * h
@@ -68,8 +68,8 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
                 drho[i] = 0.0
                 if FORCES and kind[i] == BOUNDARY:
                     boundary_force(K, VISC, False, i, x, y, u, v, rho, p, m, kind, no_L, cell,
-                                   cell_start, nx, h, h2, eta2, c0, alpha, nu, fpx, fpy, fvx,
-                                   fvy)
+                                   cell_start, nx, h, h2, eta2, c0, alpha, nu, level, rg, fpx,
+                                   fpy, fvx, fvy, fdx, fdy)
                 continue
             c = cell[i]
             rho_i = rho[i]
@@ -206,7 +206,9 @@ class WCSPH:
                                 self.delta > 0 and dd.hydrostatic_correction, self.forces)
         n = scene.particles.n
         shape = n if self.forces else 1
-        self.boundary_force = {k: np.zeros(shape) for k in ("px", "py", "vx", "vy")}
+        self.boundary_force = {k: np.zeros(shape) for k in ("px", "py", "vx", "vy", "dx", "dy")}
+        self.level = max(b.y[1] for b in case.fluid)
+        self.rg = ph.rho0 * abs(self.gy)
         has_boundary = bool(np.any(scene.particles.kind == BOUNDARY))
         self.wall_pressure = make_wall_pressure(so.kernel) if has_boundary else None
         self.damping = scene.damping
@@ -236,8 +238,8 @@ class WCSPH:
         t2 = time.perf_counter()
         self.rates(parts.x, parts.y, parts.u, parts.v, parts.rho, parts.p, parts.m, parts.kind,
                    self.cell, self.cell_start, self.grid.nx, self.h, self.c0, self.alpha, self.nu,
-                   self.delta, self.gx, self.gy, self.rho0, self.B, self.gamma, parts.ax,
-                   parts.ay, parts.drho, *self.boundary_force.values())
+                   self.delta, self.gx, self.gy, self.rho0, self.B, self.gamma, self.level,
+                   self.rg, parts.ax, parts.ay, parts.drho, *self.boundary_force.values())
         t3 = time.perf_counter()
         self.timers["neighbours"] += t1 - t0
         self.timers["walls"] += t2 - t1

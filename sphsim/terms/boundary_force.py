@@ -3,7 +3,17 @@ equation (seed eq. 7, symmetric pressure form, and the viscous term), so that th
 boundary particle w, m_w sum_f (...) grad_w W_wf, is minus the sum of what the pair terms give
 the fluid. Pressure and viscous parts are kept apart. Used by WCSPH inside its rates loop and
 by ISPH after its pressure solve (where the fluid's own gradient is the renormalised one, and
-these symmetric-form forces are the measurement)."""
+these symmetric-form forces are the measurement).
+
+The same loop also sums the pressure force with the still-water hydrostatic pressure
+p_h = rho0 |g| (level - y)^+ taken out of both particles of every pair ("dynamic" part,
+fdx, fdy). On a moving body the pair sum of a large background pressure does not cancel: the
+fluid particles lag the wall (closer in front, farther behind), so sum_wf V_w V_f grad W_wf,
+zero on a symmetric layout, swings with the body's velocity (measured on a submerged circle,
+R = 0.2 m at 0.4 m depth, oscillating at 10 rad/s: +-0.02 m, i.e. +-250 N at the 6 kPa of its
+depth, twice the 126 N of its inertia force). The horizontal hydrostatic force on a body that
+only translates horizontally is zero in exact arithmetic, so the dynamic x part is the sway
+force without that error (sphsim/post/coefficients.py uses it)."""
 
 from functools import lru_cache
 
@@ -19,19 +29,23 @@ VISC_CODES = {"none": 0, "artificial": 1, "laminar": 2}
 
 @nb.njit(cache=True, inline="always")
 def boundary_force(K, VISC, RENORM, i, x, y, u, v, rho, p, m, kind, L, cell, cell_start, nx, h,
-                   h2, eta2, c0, alpha, nu, fpx, fpy, fvx, fvy):
+                   h2, eta2, c0, alpha, nu, level, rg, fpx, fpy, fvx, fvy, fdx, fdy):
     """Pressure and viscous force of the fluid on boundary particle i (inlined into the
     callers' loops); K the kernel (kernels.KERNEL_IDS), VISC the viscosity model (VISC_CODES),
     RENORM whether each pair's kernel gradient is renormalised by the fluid particle's matrix
     L_f (Bonet & Lok 1999): ISPH's pressure is free of the lattice moment error that WCSPH's
     pressure carries (the quartic's moment at h = 1.3 dx is 0.9775), so the plain pair sum
     would read its wall load that much low. Without it L is not read (pass any (k, 2, 2)
-    array). The callers pass constants, so the branches fold at compile time."""
+    array). The callers pass constants, so the branches fold at compile time. level and rg
+    (rho0 |g|) give the hydrostatic pressure taken out of the dynamic part."""
     c = cell[i]
     rho_i = rho[i]
     pr_i = p[i] / (rho_i * rho_i)
+    prd_i = (p[i] - rg * max(level - y[i], 0.0)) / (rho_i * rho_i)
     px = 0.0
     py = 0.0
+    dpx = 0.0
+    dpy = 0.0
     vx = 0.0
     vy = 0.0
     for dyc in range(-1, 2):
@@ -55,6 +69,9 @@ def boundary_force(K, VISC, RENORM, i, x, y, u, v, rho, p, m, kind, L, cell, cel
             s = pressure_pair(m[j], pr_i, p[j], rho[j])
             px += s * gx
             py += s * gy
+            sd = pressure_pair(m[j], prd_i, p[j] - rg * max(level - y[j], 0.0), rho[j])
+            dpx += sd * gx
+            dpy += sd * gy
             uij = u[i] - u[j]
             vij = v[i] - v[j]
             if VISC == 1:
@@ -70,6 +87,8 @@ def boundary_force(K, VISC, RENORM, i, x, y, u, v, rho, p, m, kind, L, cell, cel
     fpy[i] = m[i] * py
     fvx[i] = m[i] * vx
     fvy[i] = m[i] * vy
+    fdx[i] = m[i] * dpx
+    fdy[i] = m[i] * dpy
 
 
 @lru_cache(maxsize=None)
@@ -81,17 +100,20 @@ def make_boundary_forces_renormalised(kernel: str, viscosity: str):
 
     @nb.njit(cache=True, parallel=True)
     def boundary_forces(x, y, u, v, rho, p, m, kind, L, cell, cell_start, nx, h, c0, alpha, nu,
-                        fpx, fpy, fvx, fvy):
+                        level, rg, fpx, fpy, fvx, fvy, fdx, fdy):
         h2 = 4.0 * h * h
         eta2 = 0.01 * h * h
         for i in nb.prange(x.size):
             if kind[i] == BOUNDARY:
                 boundary_force(K, VISC, True, i, x, y, u, v, rho, p, m, kind, L, cell,
-                               cell_start, nx, h, h2, eta2, c0, alpha, nu, fpx, fpy, fvx, fvy)
+                               cell_start, nx, h, h2, eta2, c0, alpha, nu, level, rg, fpx, fpy,
+                               fvx, fvy, fdx, fdy)
             else:
                 fpx[i] = 0.0
                 fpy[i] = 0.0
                 fvx[i] = 0.0
                 fvy[i] = 0.0
+                fdx[i] = 0.0
+                fdy[i] = 0.0
 
     return boundary_forces

@@ -4,7 +4,8 @@
 # tank as for the rectangle (sphsim/sway.py): depth L / 2, L of water and a damping layer of L
 # at each end, dx = R / 10. The body's three layers are rings spaced dx.
 # Run:    sphsim run cases/sway_circle.yaml && sphsim postprocess sway_circle.nc
-# Sweep:  sphsim sweep cases/sway_circle.yaml --vary sway.omega_prime=0.5:1.5:0.1
+# Sweep:  sphsim sweep cases/sway_circle.yaml --vary sway.omega_prime=0.5:1.5:0.1 --set solver.scheme=isph
+#         (ISPH: more accurate on moving bodies than WCSPH and 20x cheaper; README, Method)
 name: sway_circle
 description: forced sway of a half-immersed circle at omega' = 1
 sway:

@@ -6,7 +6,8 @@
 # five steady cycles. Any key written here (domain, fluid, boundaries, damping, solver.dx,
 # solver.end_time) wins over the sizing.
 # Run:    sphsim run cases/sway_rectangle.yaml && sphsim postprocess sway_rectangle.nc
-# Sweep:  sphsim sweep cases/sway_rectangle.yaml --vary sway.omega_prime=0.5:1.5:0.1
+# Sweep:  sphsim sweep cases/sway_rectangle.yaml --vary sway.omega_prime=0.5:1.5:0.1 --set solver.scheme=isph
+#         (ISPH: more accurate on moving bodies than WCSPH and 20x cheaper; README, Method)
 # Reference: Frank close-fit potential flow (sphsim/potential.py, `sphsim reference`),
 #            a' = 0.145, b' = 0.859 at omega' = 1.
 name: sway_rectangle

@@ -7,6 +7,10 @@ the commands that made them. About 5 minutes without the wave tank (`--no-waves`
 hour with it, on two cores. `--post-only` redoes the tables from the result files.
 `--isph-waves` runs the wave tank with ISPH at dx = 0.01 and 0.005 (H/dx = 5 and 10) instead
 and writes wave_tank_isph.md (about an hour).
+`--sway` runs the sway curves instead (ISPH: the rectangle over omega' = 0.5-1.5 at dx = 0.02
+and over 0.8-1.5 at dx = 0.01, the circle over 0.5-1.5 at dx = 0.02; about 55 minutes) and the
+submerged-circle check, and writes sway_sweep_rectangle.md, sway_sweep_circle.md and
+submerged.md.
 """
 
 from __future__ import annotations
@@ -153,8 +157,37 @@ def waves(scheme="wcsph", dxs=("0.02", "0.01"), doc="wave_tank.md", made="`make 
     print(f"wrote {DOCS / doc}")
 
 
+def sway():
+    """The ISPH sway curves and the submerged-circle check (see the module docstring)."""
+    py = [sys.executable]
+    subprocess.run(py + [str(ROOT / "scripts" / "submerged_added_mass.py")], check=True)
+    sweeps = {"rect": ("sway_rectangle", "0.5:1.5:0.1", []),
+              "rect_dx0.01": ("sway_rectangle", "0.8:1.5:0.1", ["--set", "solver.dx=0.01"]),
+              "circ": ("sway_circle", "0.5:1.5:0.1", [])}
+    cmds = []
+    for name, (case, vary, extra) in sweeps.items():
+        cmd = SPHSIM + ["sweep", str(ROOT / "cases" / f"{case}.yaml"), "--vary",
+                        f"sway.omega_prime={vary}", "--set", "solver.scheme=isph", *extra,
+                        "--out", str(OUT / f"sweep_{name}")]
+        subprocess.run(cmd, check=True)
+        cmds.append(" ".join(["sphsim"] + cmd[3:]))
+    report = py + [str(ROOT / "scripts" / "sway_sweep_report.py")]
+    subprocess.run(report + [str(DOCS / "sway_sweep_rectangle.md"),
+                             f"ISPH dx 0.02={OUT / 'sweep_rect' / 'sweep.csv'}",
+                             f"ISPH dx 0.01={OUT / 'sweep_rect_dx0.01' / 'sweep.csv'}",
+                             "--made", "python scripts/validate.py --sway (" + "; ".join(cmds[:2]) + ")"],
+                   check=True)
+    subprocess.run(report + [str(DOCS / "sway_sweep_circle.md"),
+                             f"ISPH dx 0.02={OUT / 'sweep_circ' / 'sweep.csv'}", "--circle",
+                             "--made", f"python scripts/validate.py --sway ({cmds[2]})"],
+                   check=True)
+
+
 if __name__ == "__main__":
-    if "--isph-waves" in sys.argv:
+    if "--sway" in sys.argv:
+        OUT.mkdir(parents=True, exist_ok=True)
+        sway()
+    elif "--isph-waves" in sys.argv:
         # the ISPH wave tank: `--isph-waves [--dx 0.005] [--end 12] [--set key=value]` (default dx 0.01 and
         # 0.005, H/dx = 5 and 10, 15 s: about 15 min and an hour)
         OUT.mkdir(parents=True, exist_ok=True)

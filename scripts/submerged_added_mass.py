@@ -2,7 +2,8 @@
 solvers: the check of the body-force measure (terms/boundary_force.py) and of each solver's
 pressure field around a moving wall, on a case with an answer known in closed form.
 
-A circle R = 0.2 m, its centre 0.6 m under the surface of 1.2 m of water in a 3 m tank, moves
+cases/submerged_circle.yaml: a circle R = 0.2 m, its centre 0.6 m under the surface of 1.2 m
+of water in a 3 m tank, moves
 x = A sin(omega t), A = 0.01 m, omega = 10 rad/s, after a one-period ramp. kR = omega^2 R / g = 2
 and the waves it makes carry e^{-2 k d} = 1e-5 of their deep-water energy: the force is the
 inertia of the added mass of potential flow, rho pi R^2 = 125.7 kg/m (unbounded fluid; the
@@ -26,7 +27,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from sphsim.config import case_from_text  # noqa: E402
+from sphsim.config import load_case  # noqa: E402
 from sphsim.post.coefficients import radiation_coefficients  # noqa: E402
 from sphsim.post.result import open_result  # noqa: E402
 from sphsim.simulation import Simulation  # noqa: E402
@@ -34,20 +35,7 @@ from sphsim.simulation import Simulation  # noqa: E402
 DOCS = ROOT / "docs" / "validation"
 OMEGA, A, R = 10.0, 0.01, 0.2
 T = 2 * math.pi / OMEGA
-CASE = f"""
-name: submerged_circle
-domain: {{length: 3.0, height: 1.6, walls: [left, right, bottom]}}
-fluid: [{{name: water, x: [0.0, 3.0], y: [0.0, 1.2]}}]
-boundaries:
-- name: body
-  x: [1.3, 1.7]
-  y: [0.4, 0.8]
-  shape: circle
-  motion: {{type: sinusoidal, axis: x, amplitude: {A}, omega: {OMEGA}, ramp: {T}}}
-solver: {{scheme: SCHEME, dx: DX, end_time: {4 * T}}}
-probes: {{boundary_forces: true}}
-output: {{path: OUT, snapshot_interval: 1.0}}
-"""
+CASE = ROOT / "cases" / "submerged_circle.yaml"
 RUNS = [  # (label, scheme, dx, overrides)
     ("ISPH, defaults", "isph", 0.04, []),
     ("ISPH, density-invariant weight 1, laminar viscosity", "isph", 0.04,
@@ -77,9 +65,8 @@ def main(quick: bool):
             if quick and dx < 0.04:
                 continue
             out = Path(tmp) / f"run{k}.nc"
-            text = (CASE.replace("SCHEME", scheme).replace("DX", str(dx))
-                    .replace("OUT", str(out)))
-            case = case_from_text(text, overrides=over)
+            case = load_case(CASE, [f"solver.scheme={scheme}", f"solver.dx={dx}",
+                                    f"output.path={out}", *over])
             t0 = time.time()
             res = Simulation(case).run()
             wall = time.time() - t0
@@ -98,7 +85,7 @@ def main(quick: bool):
     lines = [
         "# Added mass of a submerged oscillating circle: both solvers against potential flow",
         "",
-        f"Made by `{cmd}` (scripts/submerged_added_mass.py has the case). A circle "
+        f"Made by `{cmd}` (the case: cases/submerged_circle.yaml). A circle "
         "R = 0.2 m, centre 0.6 m under the surface of 1.2 m of water (tank 3 m), "
         "x = 0.01 sin(10 t) after a one-period ramp, fitted over t = 2T..4T. Reference: "
         f"a = rho pi R^2 = {a_ref:.1f} kg/m (unbounded fluid; the bottom's and the surface's "

@@ -94,25 +94,8 @@ def test_wall_loads_stay_with_their_walls_as_particles_move(tmp_path, scheme):
     r.close()
 
 
-SUBMERGED = """
-name: submerged_circle
-domain: {length: 3.0, height: 1.6, walls: [left, right, bottom]}
-fluid: [{name: water, x: [0.0, 3.0], y: [0.0, 1.2]}]
-boundaries:
-- name: body
-  x: [1.3, 1.7]
-  y: [0.4, 0.8]
-  shape: circle
-  motion: {type: sinusoidal, axis: x, amplitude: 0.01, omega: 10.0, ramp: 0.6283185307179586}
-physics: {viscosity: {model: laminar, nu: 1.0e-6}}
-solver: {scheme: isph, dx: 0.04, end_time: 2.5132741228718345, isph: {density_invariant: 1.0}}
-probes: {boundary_forces: true}
-output: {path: OUT, snapshot_interval: 1.0}
-"""
-
-
 def test_submerged_circle_has_the_added_mass_of_potential_flow(tmp_path):
-    """A circle R = 0.2 m, 0.4 m under the surface, oscillating at 10 rad/s (kR = 2, waves
+    """cases/submerged_circle.yaml: a circle R = 0.2 m, 0.4 m under the surface, oscillating at 10 rad/s (kR = 2, waves
     e^{-2 k d} = 1e-5 weak): its force is the inertia of the added mass rho pi R^2 = 126 kg/m
     (unbounded fluid; the bottom's and the surface's images change it by about +-5%, with
     opposite signs), with no damping. ISPH at R / dx = 5, two cycles after a one-period ramp.
@@ -121,9 +104,14 @@ def test_submerged_circle_has_the_added_mass_of_potential_flow(tmp_path):
     pressures, which carries the hydrostatic 6 kPa of the body's depth, reads a = 197 and
     b = 1970 here: the dynamic part (terms/boundary_force.py) is what the test checks; and
     the fit must use the step's start time (force_time): at its end, a = 110, b = 428."""
+    from sphsim.config import load_case
     from sphsim.post.coefficients import radiation_coefficients
+    from tests.conftest import CASES
     out = tmp_path / "sub.nc"
-    Simulation(case_from_text(SUBMERGED.replace("OUT", str(out)))).run()
+    case = load_case(CASES / "submerged_circle.yaml",
+                     [f"output.path={out}", "solver.dx=0.04", "solver.isph.density_invariant=1.0",
+                      "physics.viscosity.model=laminar", "physics.viscosity.nu=1.0e-6"])
+    Simulation(case).run()
     r = open_result(out)
     s = r.series
     om, T = 10.0, 2 * np.pi / 10.0

@@ -5,6 +5,9 @@
 # images move it by about +-5%, opposite ways), with no damping. The check of the body-force
 # measure and of each solver's pressure around a moving wall (scripts/submerged_added_mass.py,
 # docs/validation/submerged.md; tests/test_body_forces.py runs it at dx = 0.04 m).
+# WCSPH: add --set solver.scheme=wcsph --set physics.hydrostatic_split=true
+#         --set physics.split_onset=0 (without the split WCSPH reads 13-20% of the added mass
+#         here, with the default onset 4h 84%; solvers/wcsph.py make_rates)
 # Run:    sphsim run cases/submerged_circle.yaml, then fit force_dynamic_x_body over t = 2T..4T
 #         (python scripts/submerged_added_mass.py does it for both solvers)
 name: submerged_circle

@@ -5,13 +5,18 @@
 # at each end, dx = R / 10. The body's three layers are rings spaced dx.
 # Run:    sphsim run cases/sway_circle.yaml && sphsim postprocess sway_circle.nc
 # Sweep:  sphsim sweep cases/sway_circle.yaml --vary sway.omega_prime=0.5:1.5:0.1 --set solver.scheme=isph
-#         (ISPH: more accurate on moving bodies than WCSPH and 20x cheaper; README, Method)
+#         (ISPH: 20x cheaper than WCSPH; at dx = 0.02 m both give the same a', b')
+# WCSPH runs with physics.hydrostatic_split (solvers/wcsph.py): without it the
+# hydrostatic background times the uneven spread of the fluid against the body
+# costs the rectangle 13% of b' and the circle half its a' (docs/validation/sway.md).
 name: sway_circle
 description: forced sway of a half-immersed circle at omega' = 1
 sway:
   section: circle
   beam: 0.4
   omega_prime: 1.0
+physics:
+  hydrostatic_split: true
 solver:
   scheme: wcsph
 output:

@@ -7,7 +7,10 @@
 # solver.end_time) wins over the sizing.
 # Run:    sphsim run cases/sway_rectangle.yaml && sphsim postprocess sway_rectangle.nc
 # Sweep:  sphsim sweep cases/sway_rectangle.yaml --vary sway.omega_prime=0.5:1.5:0.1 --set solver.scheme=isph
-#         (ISPH: more accurate on moving bodies than WCSPH and 20x cheaper; README, Method)
+#         (ISPH: 20x cheaper than WCSPH; at dx = 0.02 m both give the same a', b')
+# WCSPH runs with physics.hydrostatic_split (solvers/wcsph.py): without it the
+# hydrostatic background times the uneven spread of the fluid against the body
+# costs the rectangle 13% of b' and the circle half its a' (docs/validation/sway.md).
 # Reference: Frank close-fit potential flow (sphsim/potential.py, `sphsim reference`),
 #            a' = 0.145, b' = 0.859 at omega' = 1.
 name: sway_rectangle
@@ -16,6 +19,8 @@ sway:
   beam: 0.4
   draft: 0.2
   omega_prime: 1.0
+physics:
+  hydrostatic_split: true
 solver:
   scheme: wcsph
 output:

@@ -12,7 +12,7 @@ the damping is nil. Each run is fitted over two periods after one more (sphsim.p
 with the dynamic force (hydrostatic background taken out) at the step's own time, and with
 the plain pair sum of the pressures for comparison. Writes docs/validation/submerged.md.
 
-    python scripts/submerged_added_mass.py            # about 8 minutes on two cores
+    python scripts/submerged_added_mass.py            # about 12 minutes on two cores
     python scripts/submerged_added_mass.py --quick    # the dx = 0.04 m rows only
 """
 
@@ -41,6 +41,12 @@ RUNS = [  # (label, scheme, dx, overrides)
     ("ISPH, density-invariant weight 1, laminar viscosity", "isph", 0.04,
      ["solver.isph.density_invariant=1.0", "physics.viscosity.model=laminar"]),
     ("WCSPH, defaults", "wcsph", 0.04, []),
+    ("WCSPH, hydrostatic split (split_onset 0)", "wcsph", 0.04,
+     ["physics.hydrostatic_split=true", "physics.split_onset=0"]),
+    ("WCSPH, hydrostatic split, default onset 4h", "wcsph", 0.04,
+     ["physics.hydrostatic_split=true"]),
+    ("WCSPH, hydrostatic split (onset 0), laminar viscosity", "wcsph", 0.04,
+     ["physics.hydrostatic_split=true", "physics.split_onset=0", "physics.viscosity.model=laminar"]),
     ("ISPH, defaults", "isph", 0.02, []),
     ("ISPH, density-invariant weight 1", "isph", 0.02, ["solver.isph.density_invariant=1.0"]),
     ("ISPH, density-invariant weight 1, laminar viscosity", "isph", 0.02,
@@ -49,6 +55,14 @@ RUNS = [  # (label, scheme, dx, overrides)
      ["solver.isph.density_invariant=1.0", "physics.viscosity.model=laminar",
       "solver.cfl_force=0.125"]),
     ("WCSPH, defaults", "wcsph", 0.02, []),
+    ("WCSPH, hydrostatic split (split_onset 0)", "wcsph", 0.02,
+     ["physics.hydrostatic_split=true", "physics.split_onset=0"]),
+    ("WCSPH, hydrostatic split, default onset 4h", "wcsph", 0.02,
+     ["physics.hydrostatic_split=true"]),
+    ("WCSPH, hydrostatic split (onset 0), alpha = 0.03", "wcsph", 0.02,
+     ["physics.hydrostatic_split=true", "physics.split_onset=0", "physics.viscosity.alpha=0.03"]),
+    ("WCSPH, hydrostatic split (onset 0), laminar viscosity", "wcsph", 0.02,
+     ["physics.hydrostatic_split=true", "physics.split_onset=0", "physics.viscosity.model=laminar"]),
 ]
 
 
@@ -93,8 +107,14 @@ def main(quick: bool):
         "e^(-2kd) = 1e-5 of a surface body's). 'dynamic': the force with the still-water "
         "hydrostatic pressure taken out of every pair, fitted at the step's own time "
         "(force_time, ISPH); 'pair sum': the plain symmetric pair sum of the pressures, fitted "
-        "at the row's time, as sway results were fitted before. Wall time as measured on the "
-        "two-core machine.",
+        "at the row's time, as sway results were fitted before. 'hydrostatic split' "
+        "(physics.hydrostatic_split, WCSPH): a reference hydrostatic pressure taken out of the "
+        "pair terms of the momentum equation and its gradient added exactly (with split_onset "
+        "0 the still-water pressure itself; by default it rises from zero at the level over "
+        "4h and leaves rho |g| 2h in the pair terms below), so the zeroth-order "
+        "error of the symmetric form where the fluid particles sit unevenly against the body "
+        "no longer multiplies the 6 kPa background (solvers/wcsph.py make_rates). Wall time "
+        "as measured on the two-core machine.",
         "",
         "| run | dx [m] | a [kg/m] (dynamic) | a error | b [kg/(m s)] (dynamic) | b / (a omega) "
         "| a (pair sum) | b (pair sum) | steps | wall [s] | status |",

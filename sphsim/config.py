@@ -143,6 +143,15 @@ class Physics(_Model):
         10.0, "", "artificial speed of sound c0 as a multiple of sqrt(g H), H the deepest fluid")
     gamma: Pos = _f(7.0, "", "exponent of the Tait equation of state")
     viscosity: Viscosity = Field(default_factory=Viscosity, description="viscous term")
+    hydrostatic_split: bool = _f(
+        False, "", "WCSPH: take a reference hydrostatic pressure out of the pair terms and add "
+                   "its gradient exactly, so the symmetric form's error where particles sit "
+                   "unevenly (against a moving body) does not multiply the hydrostatic "
+                   "background (solvers/wcsph.py make_rates); for free surfaces that stay near "
+                   "their still level, not with a wavemaker")
+    split_onset: Optional[NonNeg] = _f(
+        None, "m", "depth over which the split's reference pressure rises smoothly from zero "
+                   "at the still level to rho0 |g| depth (default 4h)")
     density_diffusion: DensityDiffusion = Field(
         default_factory=DensityDiffusion, description="delta-SPH term")
 
@@ -768,6 +777,9 @@ def check_geometry(case: Case, *, source: str = "<case>", lines: dict | None = N
                  "for 3% accuracy)")
         if wm.x is not None and not 0 < wm.x < L / 2:
             fail(("wavemaker", "x"), f"paddle position x={wm.x} must lie in (0, {L / 2})")
+    if case.physics.hydrostatic_split and wm is not None:
+        fail(("physics", "hydrostatic_split"), "hydrostatic_split is not measured with waves "
+             "(it assumes the free surface stays near its still level): not with a wavemaker")
     for i, xg in enumerate(case.probes.gauges):
         if not 0 <= xg <= L:
             fail(("probes", "gauges", i), f"gauge x={xg} lies outside the tank [0, {L}]")

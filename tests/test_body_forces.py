@@ -48,10 +48,10 @@ def test_coarse_sway_run_gives_coefficients_beside_the_reference(tmp_path, schem
     """cases/sway_rectangle.yaml cut to 2 cycles in the window: the pipeline from the forced
     motion to a', b' and the potential-flow values, and a force in phase with theory.
     Measured with the dynamic force (terms/boundary_force.py): WCSPH at dx = 0.04 m (T = 5 dx)
-    a' = 0.129, b' = 0.623 (potential 0.145, 0.859): at that resolution the damping is 25%
-    low for both solvers (ISPH's resolution study in docs/validation/sway.md: -23, -10, -6% at
-    dx = 0.04, 0.02, 0.01 m), so WCSPH is held only to the sign and the order of magnitude;
-    ISPH at dx = 0.02 m: a' = 0.058, b' = 0.775."""
+    with the case's hydrostatic split a' = 0.171, b' = 0.768 (potential 0.145, 0.859; without
+    the split 0.129, 0.623, which fails the b' bound); ISPH at dx = 0.02 m: a' = 0.058,
+    b' = 0.775 (ISPH's resolution study in docs/validation/sway.md: b' -23, -10, -6% at
+    dx = 0.04, 0.02, 0.01 m)."""
     from sphsim.config import load_case
     from sphsim.post.run import postprocess
     from tests.conftest import CASES
@@ -65,12 +65,9 @@ def test_coarse_sway_run_gives_coefficients_beside_the_reference(tmp_path, schem
     assert s["cycles"] == 2 and s["window"][1] < 4.65  # the run ends at the first step past 4.6 s
     assert s["a_prime_potential"] == pytest.approx(0.1448, abs=2e-3)
     assert s["b_prime_potential"] == pytest.approx(0.8593, abs=2e-3)
-    if scheme == "isph":
-        assert s["b_prime"] == pytest.approx(s["b_prime_potential"], rel=0.15)
-        assert s["a_prime"] == pytest.approx(s["a_prime_potential"], abs=0.1)
-    else:
-        assert 0.5 < s["b_prime"] / s["b_prime_potential"] < 1.15
-        assert s["a_prime"] == pytest.approx(s["a_prime_potential"], abs=0.05)
+    assert s["b_prime"] == pytest.approx(s["b_prime_potential"], rel=0.15)
+    assert s["a_prime"] == pytest.approx(s["a_prime_potential"],
+                                         abs=0.1 if scheme == "isph" else 0.05)
 
 
 @pytest.mark.parametrize("scheme", ["wcsph", "isph"])
@@ -104,20 +101,68 @@ def test_submerged_circle_has_the_added_mass_of_potential_flow(tmp_path):
     pressures, which carries the hydrostatic 6 kPa of the body's depth, reads a = 197 and
     b = 1970 here: the dynamic part (terms/boundary_force.py) is what the test checks; and
     the fit must use the step's start time (force_time): at its end, a = 110, b = 428."""
+    fit = _submerged_circle_fit(tmp_path, ["solver.isph.density_invariant=1.0",
+                                           "physics.viscosity.model=laminar",
+                                           "physics.viscosity.nu=1.0e-6"])
+    assert fit["a"] == pytest.approx(1000.0 * np.pi * 0.2**2, rel=0.15)
+    assert 0.0 < fit["b"] < 0.3 * fit["a"] * 10.0
+
+
+def _submerged_circle_fit(tmp_path, overrides):
+    """a, b of cases/submerged_circle.yaml at dx = 0.04 m, fitted over two periods after one
+    more on the dynamic force at the time its loads belong to (force_time, else the row's)."""
     from sphsim.config import load_case
     from sphsim.post.coefficients import radiation_coefficients
     from tests.conftest import CASES
     out = tmp_path / "sub.nc"
     case = load_case(CASES / "submerged_circle.yaml",
-                     [f"output.path={out}", "solver.dx=0.04", "solver.isph.density_invariant=1.0",
-                      "physics.viscosity.model=laminar", "physics.viscosity.nu=1.0e-6"])
+                     [f"output.path={out}", "solver.dx=0.04", *overrides])
     Simulation(case).run()
     r = open_result(out)
     s = r.series
-    om, T = 10.0, 2 * np.pi / 10.0
+    T = 2 * np.pi / 10.0
     F = s["force_dynamic_x_body"].values + s["force_viscous_x_body"].values
-    fit = radiation_coefficients(s["force_time"].values, F, 0.01, om, (2 * T, 4 * T))
+    t = s["force_time"].values if "force_time" in s else s["time"].values
+    fit = radiation_coefficients(t, F, 0.01, 10.0, (2 * T, 4 * T))
     r.close()
-    a_ref = 1000.0 * np.pi * 0.2**2
-    assert fit["a"] == pytest.approx(a_ref, rel=0.15)
-    assert 0.0 < fit["b"] < 0.3 * fit["a"] * om
+    return fit
+
+
+def test_wcsph_hydrostatic_split_gives_a_submerged_circle_its_added_mass(tmp_path):
+    """The same circle with WCSPH at dx = 0.04 m and physics.hydrostatic_split with the
+    reference pressure p_h itself (split_onset 0; solvers/wcsph.py make_rates): the
+    still-water pressure out of the pair terms, its gradient exact. Measured a = 126.1 kg/m
+    (+0.4%), b = 94 kg/(m s); with the default onset 4h, which leaves rho g 2h = 1 kPa of
+    background in the pair terms, a = 105. Without the split the 6 kPa background times the
+    uneven spread of the fluid against the body's wall particles gives a = 16.5, b = 392 (and
+    a steady drag of about 100 N on the circle towed at 0.025-0.05 m/s)."""
+    fit = _submerged_circle_fit(tmp_path, ["solver.scheme=wcsph", "physics.hydrostatic_split=true",
+                                           "physics.split_onset=0"])
+    assert fit["a"] == pytest.approx(1000.0 * np.pi * 0.2**2, rel=0.15)
+    assert 0.0 < fit["b"] < 0.3 * fit["a"] * 10.0
+
+
+def test_split_reference_pressure_meets_the_hydrostatic_smoothly():
+    """split_pressure: zero above the level, gradient rising linearly to rho g at the onset
+    depth and constant below, value and slope continuous."""
+    from sphsim.terms.momentum import split_pressure
+    rg, level, d0 = 9810.0, 1.0, 0.1
+    assert split_pressure(1.2, level, rg, d0) == (0.0, 0.0)
+    p, g = split_pressure(level - 0.05, level, rg, d0)
+    assert p == pytest.approx(rg * 0.05**2 / 0.2) and g == pytest.approx(0.5 * rg)
+    for d in (d0 - 1e-9, d0 + 1e-9):
+        p, g = split_pressure(level - d, level, rg, d0)
+        assert p == pytest.approx(rg * d0 / 2, rel=1e-6) and g == pytest.approx(rg, rel=1e-6)
+    p, g = split_pressure(level - 0.5, level, rg, 0.0)
+    assert (p, g) == (pytest.approx(rg * 0.5), rg)
+
+
+def test_hydrostatic_split_is_refused_with_a_wavemaker():
+    """Not measured with waves: refused, naming the key; the sway cases carry it."""
+    from sphsim.config import load_case
+    from sphsim.errors import CaseError
+    from tests.conftest import CASES
+    with pytest.raises(CaseError) as e:
+        load_case(CASES / "wave_tank.yaml", ["physics.hydrostatic_split=true"])
+    assert "hydrostatic_split" in str(e.value)
+    assert load_case(CASES / "sway_rectangle.yaml").physics.hydrostatic_split

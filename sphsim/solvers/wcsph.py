@@ -31,7 +31,7 @@ from ..terms.continuity import continuity_pair
 from ..terms.density_diffusion import (density_diffusion_molteni2009,
                                        hydrostatic_density_difference)
 from ..terms.eos import tait_pressure_into
-from ..terms.momentum import pressure_pair
+from ..terms.momentum import pressure_pair, split_pressure
 from ..terms.viscosity import viscosity_monaghan1992, viscosity_morris1997
 from ..terms.boundary_force import VISC_CODES, boundary_force
 from ..terms.wall_adami2012 import make_wall_pressure
@@ -40,9 +40,25 @@ EULER_EVERY = 40
 
 
 @lru_cache(maxsize=None)
-def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, forces: bool):
+def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, forces: bool,
+               split: bool = False):
     """The rates loop for one option set (kernel, viscosity model, density diffusion and its
-    hydrostatic correction, forces on boundaries).
+    hydrostatic correction, forces on boundaries, hydrostatic split).
+
+    With `split` (physics.hydrostatic_split) the pair terms carry p - p_r, p_r a reference
+    hydrostatic pressure (terms/momentum.py split_pressure: rho0 |g| (d - d0/2) at depths d
+    below the onset d0, rising smoothly from zero at the still level above it), and its
+    gradient enters exactly, dp_r/dd / rho_i upward: the zeroth-order error of the symmetric
+    form, (p_i/rho_i^2 + p_j/rho_j^2) sum_j m_j grad W_ij where the particles are not evenly
+    spread, no longer multiplies the hydrostatic background. Around a body the fluid
+    particles sit unevenly against its wall particles (a circle's rings on the fluid's
+    lattice), and that background, a few kPa at depth, turned the error into a Coulomb-like
+    friction and a spring: a submerged circle (cases/submerged_circle.yaml, dx = 0.04 m) showed
+    13% of its added mass without the split and 100.4% with it (d0 = 0). Near the free surface
+    the split is wrong the other way (the missing neighbours above a trough count as p = p_r,
+    not 0), hence the smooth onset: with p_r = p_h up to the surface a floating rectangle's
+    b' fell to 0.12 (potential 0.86); with d0 = 4h it is 0.775, against 0.665 without the split
+    (omega' = 1, dx = 0.02 m; docs/validation/sway.md).
 
     With `forces`, boundary particles gather the same pair terms from their fluid neighbours,
     so the force on a boundary particle w, m_w sum_f (...) grad_w W_wf, is exactly minus the
@@ -52,10 +68,11 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
     DIFF = bool(diffusion)
     HYDRO = bool(hydrostatic)
     FORCES = bool(forces)
+    SPLIT = bool(split)
 
     @nb.njit(cache=True, parallel=True)
     def rates(x, y, u, v, rho, p, m, kind, cell, cell_start, nx, h, c0, alpha, nu, delta,
-              gx, gy, rho0, B, gamma, level, rg, ax, ay, drho, fpx, fpy, fvx, fvy, fdx, fdy):
+              gx, gy, rho0, B, gamma, level, rg, onset, ax, ay, drho, fpx, fpy, fvx, fvy, fdx, fdy):
         n = x.size
         h2 = 4.0 * h * h
         eta2 = 0.01 * h * h
@@ -73,9 +90,14 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
                 continue
             c = cell[i]
             rho_i = rho[i]
-            pr_i = p[i] / (rho_i * rho_i)
             axi = gx
             ayi = gy
+            if SPLIT:
+                pr_ref, dpr = split_pressure(y[i], level, rg, onset)
+                pr_i = (p[i] - pr_ref) / (rho_i * rho_i)
+                ayi += dpr / rho_i
+            else:
+                pr_i = p[i] / (rho_i * rho_i)
             dri = 0.0
             for dyc in range(-1, 2):
                 row = c + dyc * nx
@@ -94,7 +116,11 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
                     rho_j = rho[j]
                     vol_j = m[j] / rho_j
                     dri += continuity_pair(rho_i, vol_j, uij, vij, gwx, gwy)
-                    s = pressure_pair(m[j], pr_i, p[j], rho_j)
+                    if SPLIT:
+                        s = pressure_pair(m[j], pr_i, p[j] - split_pressure(y[j], level, rg,
+                                                                            onset)[0], rho_j)
+                    else:
+                        s = pressure_pair(m[j], pr_i, p[j], rho_j)
                     if VISC == 1:
                         s += viscosity_monaghan1992(uij * dx + vij * dy, r2, eta2, h, alpha, c0,
                                                     rho_i, rho_j, m[j])
@@ -203,12 +229,14 @@ class WCSPH:
         self.delta = dd.delta if dd.enabled and dd.delta > 0 else 0.0
         self.forces = bool(case.probes.boundary_forces)
         self.rates = make_rates(so.kernel, visc.model, self.delta > 0,
-                                self.delta > 0 and dd.hydrostatic_correction, self.forces)
+                                self.delta > 0 and dd.hydrostatic_correction, self.forces,
+                                ph.hydrostatic_split)
         n = scene.particles.n
         shape = n if self.forces else 1
         self.boundary_force = {k: np.zeros(shape) for k in ("px", "py", "vx", "vy", "dx", "dy")}
         self.level = max(b.y[1] for b in case.fluid)
         self.rg = ph.rho0 * abs(self.gy)
+        self.onset = ph.split_onset if ph.split_onset is not None else 4.0 * case.h
         has_boundary = bool(np.any(scene.particles.kind == BOUNDARY))
         self.wall_pressure = make_wall_pressure(so.kernel) if has_boundary else None
         self.damping = scene.damping
@@ -239,7 +267,7 @@ class WCSPH:
         self.rates(parts.x, parts.y, parts.u, parts.v, parts.rho, parts.p, parts.m, parts.kind,
                    self.cell, self.cell_start, self.grid.nx, self.h, self.c0, self.alpha, self.nu,
                    self.delta, self.gx, self.gy, self.rho0, self.B, self.gamma, self.level,
-                   self.rg, parts.ax, parts.ay, parts.drho, *self.boundary_force.values())
+                   self.rg, self.onset, parts.ax, parts.ay, parts.drho, *self.boundary_force.values())
         t3 = time.perf_counter()
         self.timers["neighbours"] += t1 - t0
         self.timers["walls"] += t2 - t1

@@ -21,7 +21,7 @@ import numba as nb
 
 from ..kernels import kernel_dwdr, kernel_id
 from ..particles import BOUNDARY, FLUID
-from .momentum import pressure_pair
+from .momentum import pressure_pair, still_water_pressure
 from .viscosity import viscosity_monaghan1992, viscosity_morris1997
 
 VISC_CODES = {"none": 0, "artificial": 1, "laminar": 2}
@@ -41,7 +41,7 @@ def boundary_force(K, VISC, RENORM, i, x, y, u, v, rho, p, m, kind, L, cell, cel
     c = cell[i]
     rho_i = rho[i]
     pr_i = p[i] / (rho_i * rho_i)
-    prd_i = (p[i] - rg * max(level - y[i], 0.0)) / (rho_i * rho_i)
+    prd_i = (p[i] - still_water_pressure(y[i], level, rg)) / (rho_i * rho_i)
     px = 0.0
     py = 0.0
     dpx = 0.0
@@ -69,7 +69,8 @@ def boundary_force(K, VISC, RENORM, i, x, y, u, v, rho, p, m, kind, L, cell, cel
             s = pressure_pair(m[j], pr_i, p[j], rho[j])
             px += s * gx
             py += s * gy
-            sd = pressure_pair(m[j], prd_i, p[j] - rg * max(level - y[j], 0.0), rho[j])
+            sd = pressure_pair(m[j], prd_i, p[j] - still_water_pressure(y[j], level, rg),
+                               rho[j])
             dpx += sd * gx
             dpy += sd * gy
             uij = u[i] - u[j]

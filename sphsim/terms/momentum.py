@@ -1,5 +1,7 @@
 """Pressure part of the momentum equation, seed eq. (7):
-dv_i/dt = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij (+ gravity, added once per particle)."""
+dv_i/dt = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij (+ gravity, added once per particle),
+and the still-water hydrostatic pressure that the hydrostatic split (WCSPH) and the dynamic
+body force (terms/boundary_force.py) take out of it."""
 
 import numba as nb
 
@@ -8,3 +10,25 @@ import numba as nb
 def pressure_pair(m_j, pr_i, p_j, rho_j):
     """Scalar factor s such that the pair adds s * grad_i W_ij to the acceleration of i."""
     return -m_j * (pr_i + p_j / (rho_j * rho_j))
+
+
+@nb.njit(cache=True, inline="always")
+def still_water_pressure(y, level, rg):
+    """p_h = rho0 |g| (level - y)^+, the hydrostatic pressure under the still level (rg = rho0 |g|)."""
+    return rg * max(level - y, 0.0)
+
+
+@nb.njit(cache=True, inline="always")
+def split_pressure(y, level, rg, onset):
+    """Reference pressure of the hydrostatic split (solvers/wcsph.py) and its depth derivative,
+    (p_r, dp_r/dd) at depth d = level - y: the gradient rises linearly from zero at the level
+    to rho0 |g| at the onset depth d0 and stays there, p_r = rg d^2 / (2 d0) above d0 and
+    rg (d - d0 / 2) below. Near the surface, where the split is wrong (the missing neighbours
+    above a trough count as p = p_r instead of 0), p_r is second order in the depth; below d0
+    the background left in the pair terms is rg d0 / 2 instead of rg d. d0 = 0: p_h itself."""
+    d = level - y
+    if d <= 0.0:
+        return 0.0, 0.0
+    if d >= onset:
+        return rg * (d - 0.5 * onset), rg
+    return rg * d * d / (2.0 * onset), rg * d / onset

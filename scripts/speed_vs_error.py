@@ -141,6 +141,19 @@ def order_of(rows):
     return float(np.polyfit(x, y, 1)[0])
 
 
+NOTES = [  # what the rows' dates alone do not say; kept here so a re-run keeps them
+    "The sway rows were fitted on the dynamic force (the pair sum with the hydrostatic "
+    "background taken out; docs/validation/sway.md, session 7). The ISPH sway rows dated "
+    "2026-12-13 05:01-05:08 UTC **shared the cores with short diagnostic runs**: their wall "
+    "times are high by up to 2-3x (ISPH sway_1.25 at dx 0.02: 42.9 s against 11.3 s in "
+    "session 6), so their cost ratios are not to be trusted; their errors are.",
+    "The WCSPH sway rows dated 07:55-08:07 UTC ran with the hydrostatic split that "
+    "cases/sway_rectangle.yaml now sets (physics.hydrostatic_split; sway.md, session 8), "
+    "alone on the cores. Before it, at dx 0.02 m: sway_0.75 21.0% error (a' 0.331, b' 0.777), "
+    "sway_1.25 13.0% (a' 0.043, b' 0.558).",
+]
+
+
 def write(rows, argv):
     import matplotlib
     matplotlib.use("Agg")
@@ -163,6 +176,7 @@ def write(rows, argv):
              "docstring.", "",
              "Rows re-run later carry their own date; the rows without one were measured in "
              "session 4 of 2026-12-12 by `python scripts/speed_vs_error.py`.", "",
+             *[x for n in NOTES for x in (n, "")],
              "| case | scheme | dx [m] | particles | steps | wall [s] | wall / simulated s | "
              "particle-steps/s | peak MB | error | detail | measured |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]

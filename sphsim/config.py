@@ -384,6 +384,12 @@ class Case(_Model):
         return self.physics.sound_speed_factor * math.sqrt(max(self.g, 1e-12) * self.fluid_depth)
 
     @property
+    def split_onset(self) -> float:
+        """Onset depth of the WCSPH hydrostatic split (physics.split_onset, default 4h)."""
+        d = self.physics.split_onset
+        return 4.0 * self.h if d is None else d
+
+    @property
     def checkpoint_interval(self) -> float:
         return self.output.checkpoint_interval or self.output.snapshot_interval
 

@@ -110,6 +110,9 @@ def estimate(case) -> Estimate:
     if case.sway is not None:
         from .sway import describe
         notes.append(describe(case.sway, case.g, so.dx))
+    if case.physics.hydrostatic_split and so.scheme == "wcsph":
+        notes.append(f"hydrostatic split: reference pressure rising to rho0 |g| depth over "
+                     f"{case.split_onset:.3g} m below the still level")
     for x0, length, r, direction in scene.damping or ():
         x1 = x0 + direction * length
         notes.append(f"damping layer: x from {min(x0, x1):.4g} to {max(x0, x1):.4g} m, "

@@ -165,4 +165,7 @@ def test_hydrostatic_split_is_refused_with_a_wavemaker():
     with pytest.raises(CaseError) as e:
         load_case(CASES / "wave_tank.yaml", ["physics.hydrostatic_split=true"])
     assert "hydrostatic_split" in str(e.value)
-    assert load_case(CASES / "sway_rectangle.yaml").physics.hydrostatic_split
+    case = load_case(CASES / "sway_rectangle.yaml")
+    assert case.physics.hydrostatic_split and case.split_onset == pytest.approx(4 * case.h)
+    assert load_case(CASES / "sway_rectangle.yaml",
+                     ["physics.split_onset=0.05"]).split_onset == 0.05

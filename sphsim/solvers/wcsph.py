@@ -236,7 +236,7 @@ class WCSPH:
         self.boundary_force = {k: np.zeros(shape) for k in ("px", "py", "vx", "vy", "dx", "dy")}
         self.level = max(b.y[1] for b in case.fluid)
         self.rg = ph.rho0 * abs(self.gy)
-        self.onset = ph.split_onset if ph.split_onset is not None else 4.0 * case.h
+        self.onset = case.split_onset
         has_boundary = bool(np.any(scene.particles.kind == BOUNDARY))
         self.wall_pressure = make_wall_pressure(so.kernel) if has_boundary else None
         self.damping = scene.damping

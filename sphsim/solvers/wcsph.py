@@ -31,7 +31,7 @@ from ..terms.continuity import continuity_pair
 from ..terms.density_diffusion import (density_diffusion_molteni2009,
                                        hydrostatic_density_difference)
 from ..terms.eos import tait_pressure_into
-from ..terms.momentum import pressure_pair, split_pressure
+from ..terms.momentum import pressure_less_reference, pressure_pair, split_pressure
 from ..terms.viscosity import viscosity_monaghan1992, viscosity_morris1997
 from ..terms.boundary_force import VISC_CODES, boundary_force
 from ..terms.wall_adami2012 import make_wall_pressure
@@ -71,7 +71,7 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
     SPLIT = bool(split)
 
     @nb.njit(cache=True, parallel=True)
-    def rates(x, y, u, v, rho, p, m, kind, cell, cell_start, nx, h, c0, alpha, nu, delta,
+    def rates(x, y, u, v, rho, p, pq, m, kind, cell, cell_start, nx, h, c0, alpha, nu, delta,
               gx, gy, rho0, B, gamma, level, rg, onset, ax, ay, drho, fpx, fpy, fvx, fvy, fdx, fdy):
         n = x.size
         h2 = 4.0 * h * h
@@ -92,12 +92,9 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
             rho_i = rho[i]
             axi = gx
             ayi = gy
+            pr_i = pq[i] / (rho_i * rho_i)
             if SPLIT:
-                pr_ref, dpr = split_pressure(y[i], level, rg, onset)
-                pr_i = (p[i] - pr_ref) / (rho_i * rho_i)
-                ayi += dpr / rho_i
-            else:
-                pr_i = p[i] / (rho_i * rho_i)
+                ayi += split_pressure(y[i], level, rg, onset)[1] / rho_i
             dri = 0.0
             for dyc in range(-1, 2):
                 row = c + dyc * nx
@@ -116,11 +113,7 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
                     rho_j = rho[j]
                     vol_j = m[j] / rho_j
                     dri += continuity_pair(rho_i, vol_j, uij, vij, gwx, gwy)
-                    if SPLIT:
-                        s = pressure_pair(m[j], pr_i, p[j] - split_pressure(y[j], level, rg,
-                                                                            onset)[0], rho_j)
-                    else:
-                        s = pressure_pair(m[j], pr_i, p[j], rho_j)
+                    s = pressure_pair(m[j], pr_i, pq[j], rho_j)
                     if VISC == 1:
                         s += viscosity_monaghan1992(uij * dx + vij * dy, r2, eta2, h, alpha, c0,
                                                     rho_i, rho_j, m[j])
@@ -237,6 +230,8 @@ class WCSPH:
         self.level = max(b.y[1] for b in case.fluid)
         self.rg = ph.rho0 * abs(self.gy)
         self.onset = case.split_onset
+        self.split = bool(ph.hydrostatic_split)
+        self.pq = np.empty(0)
         has_boundary = bool(np.any(scene.particles.kind == BOUNDARY))
         self.wall_pressure = make_wall_pressure(so.kernel) if has_boundary else None
         self.damping = scene.damping
@@ -264,7 +259,12 @@ class WCSPH:
                                parts.bay, self.cell, self.cell_start, self.grid.nx, self.h,
                                self.gx, self.gy, self.rho0, self.B, self.gamma)
         t2 = time.perf_counter()
-        self.rates(parts.x, parts.y, parts.u, parts.v, parts.rho, parts.p, parts.m, parts.kind,
+        pq = parts.p
+        if self.split:
+            pq = self.pq if self.pq.size == parts.n else np.empty(parts.n)
+            self.pq = pq
+            pressure_less_reference(parts.y, parts.p, self.level, self.rg, self.onset, pq)
+        self.rates(parts.x, parts.y, parts.u, parts.v, parts.rho, parts.p, pq, parts.m, parts.kind,
                    self.cell, self.cell_start, self.grid.nx, self.h, self.c0, self.alpha, self.nu,
                    self.delta, self.gx, self.gy, self.rho0, self.B, self.gamma, self.level,
                    self.rg, self.onset, parts.ax, parts.ay, parts.drho, *self.boundary_force.values())

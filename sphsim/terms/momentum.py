@@ -32,3 +32,10 @@ def split_pressure(y, level, rg, onset):
     if d >= onset:
         return rg * (d - 0.5 * onset), rg
     return rg * d * d / (2.0 * onset), rg * d / onset
+
+
+@nb.njit(cache=True)
+def pressure_less_reference(y, p, level, rg, onset, out):
+    """out = p - p_r(y) for every particle: the pressures the split's pair terms carry."""
+    for i in range(y.size):
+        out[i] = p[i] - split_pressure(y[i], level, rg, onset)[0]

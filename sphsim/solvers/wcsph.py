@@ -2,7 +2,8 @@
 
 Rates: continuity (seed eq. 6) with optional delta-SPH diffusion (Molteni & Colagrossi 2009),
 momentum (seed eq. 7) with Monaghan (1992) artificial or Morris (1997) laminar viscosity,
-Tait equation of state, walls by Adami et al. (2012) pressure extrapolation.
+Tait equation of state, walls by Adami et al. (2012) pressure extrapolation; optionally the
+hydrostatic split of the pressure term (physics.hydrostatic_split, `make_rates`).
 
 Integration: the Verlet scheme of DualSPHysics (Verlet 1967; Monaghan 1989; Crespo et al.
 2015), one force evaluation per step, rates evaluated at the state of level n:

@@ -3,7 +3,7 @@
 # depths off the paddle every half wave length over four wave lengths, plus two gauges a
 # quarter wave length off the grid for the reflection analysis (Goda & Suzuki 1976).
 # Run:  sphsim run cases/wave_tank.yaml && sphsim postprocess wave_tank.nc
-# Cost: dx = 0.01 (H/dx = 5): about 45,000 particles, 100,000 steps, about 30 min on two cores
+# Cost: dx = 0.01 (H/dx = 5): about 45,000 particles, 100,000 steps, about 40 min on two cores
 #       (`sphsim check cases/wave_tank.yaml` prints the estimate). Reference: linear theory, Biesel.
 # ISPH: --set solver.scheme=isph takes 1,450 steps, about 13 min, and is closer to theory
 #       (docs/validation/wave_tank_isph.md against wave_tank.md).
@@ -29,6 +29,12 @@ physics:
   sound_speed_factor: 10.0
   viscosity: {model: artificial, alpha: 0.01}
   density_diffusion: {enabled: true, delta: 0.1}
+  # WCSPH: reference hydrostatic pressure out of the pair terms, its gradient reached 0.3 m
+  # below the still level. At dx = 0.01 decay 2.7% per wave length (3.8% without), first
+  # gauge -3.4% (-4.4%), reflection 0.008 (0.052), phase within 3 degrees over 4 L (-31);
+  # the default onset 4h put the waves 5% fast (docs/validation/waves.md). ISPH ignores it.
+  hydrostatic_split: true
+  split_onset: 0.3
 solver:
   dx: 0.01
   # Wendland C2 with h = 1.7 dx, not the seed's quartic with h = 1.3 dx: on a short version

@@ -1,9 +1,12 @@
 """Kernel and smoothing length against wave decay: a short wave tank (cases/wave_tank.yaml
 cut to 4.5 m, dx = 0.02, H/dx = 2.5, t = 5 s) run with each kernel set-up; the table gives the
 first-harmonic wave height over 3.5 s <= t <= 5 s at the gauges x = 1.0, 1.5, 2.0 m (the
-paddle face is at x = 0.04 m), against the target H = 0.05 m. About 6 minutes on two cores.
+paddle face is at x = 0.04 m), against the target H = 0.05 m. About 6 minutes on two cores
+(seven variants, three of them with the hydrostatic split).
 
-    python scripts/kernel_waves.py [--post-only]
+    python scripts/kernel_waves.py [--post-only] [--only K ...]
+
+`--only` re-runs the variants numbered K (0-based, in table order) and reads the others' results.
 """
 
 from __future__ import annotations
@@ -24,6 +27,12 @@ VARIANTS = {
     "quartic, h = 1.7 dx": ["solver.kernel=quartic", "solver.h_factor=1.7"],
     "wendland, h = 1.3 dx": ["solver.kernel=wendland", "solver.h_factor=1.3"],
     "wendland, h = 1.7 dx": ["solver.kernel=wendland", "solver.h_factor=1.7"],
+    "quartic, h = 1.3 dx, hydrostatic split": ["solver.kernel=quartic", "solver.h_factor=1.3",
+                                               "physics.hydrostatic_split=true"],
+    "wendland, h = 1.3 dx, hydrostatic split": ["solver.kernel=wendland", "solver.h_factor=1.3",
+                                                "physics.hydrostatic_split=true"],
+    "wendland, h = 1.7 dx, hydrostatic split": ["solver.kernel=wendland", "solver.h_factor=1.7",
+                                                "physics.hydrostatic_split=true"],
 }
 
 
@@ -33,9 +42,12 @@ def main():
     OUT.mkdir(parents=True, exist_ok=True)
     lines = ["| kernel | H(1.0 m) / H | H(1.5 m) / H | H(2.0 m) / H | wall time [s] |",
              "|---|---|---|---|---|"]
+    only = None
+    if "--only" in sys.argv:
+        only = {int(a) for a in sys.argv[sys.argv.index("--only") + 1:] if a.isdigit()}
     for k, (name, extra) in enumerate(VARIANTS.items()):
         nc = OUT / f"v{k}.nc"
-        if "--post-only" not in sys.argv:
+        if "--post-only" not in sys.argv and (only is None or k in only):
             args = [sys.executable, "-m", "sphsim.cli", "run", str(ROOT / "cases/wave_tank.yaml"),
                     "--overwrite", "--quiet", "--set", f"output.path={nc}"]
             for o in BASE + extra:

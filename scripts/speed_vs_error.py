@@ -186,7 +186,9 @@ def write(rows, argv):
                      f"{r['particle_steps_per_s']:.3g} | {r['peak_rss_mb']:.0f} | "
                      f"{100 * r['error']:.2f}% | {r['detail']} | {r.get('measured', '')} |"
                      if r["status"] == "finished"
-                     else f"{r['status']} | {r['detail']} | {r.get('measured', '')} |")
+                     else f"| {r['case']} | {r['scheme']} | {r['dx']:g} | {r['particles']} | "
+                     f"{r['steps']} | {r['loop_s']:.1f} | - | - | {r['peak_rss_mb']:.0f} | "
+                     f"{r['status']} | {r['detail']} | {r.get('measured', '')} |")
     lines += ["", "## Observed convergence order (error ~ dx^p) and cost ratio", "",
               "| case | scheme | p | resolutions | ISPH / WCSPH wall per simulated s (same dx) |",
               "|---|---|---|---|---|"]

@@ -147,8 +147,9 @@ class Physics(_Model):
         False, "", "WCSPH: take a reference hydrostatic pressure out of the pair terms and add "
                    "its gradient exactly, so the symmetric form's error where particles sit "
                    "unevenly (against a moving body) does not multiply the hydrostatic "
-                   "background (solvers/wcsph.py make_rates); for free surfaces that stay near "
-                   "their still level, not with a wavemaker")
+                   "background (solvers/wcsph.py make_rates); for water at rest under one still "
+                   "level across the tank whose surface stays near it (sway, waves, still "
+                   "water), not a dam break")
     split_onset: Optional[NonNeg] = _f(
         None, "m", "depth over which the split's reference pressure rises smoothly from zero "
                    "at the still level to rho0 |g| depth (default 4h)")
@@ -699,6 +700,27 @@ def _wall_particles(L: float, H: float, dx: float, walls) -> float:
     return n
 
 
+def _check_still_level(case: Case, fail) -> None:
+    """The hydrostatic split's reference is the hydrostatic pressure under one still level
+    across the tank: refuse it where the fluid starts elsewhere (a dam-break column), since its
+    free surface would then fall far from the level and the missing neighbours above it would
+    count as p_r, not 0 (solvers/wcsph.py make_rates)."""
+    tops = [b.y[1] for b in case.fluid]
+    level = max(tops)
+    dx, L = case.solver.dx, case.domain.length
+    spans = sorted((b.x[0], b.x[1]) for b in case.fluid if b.y[1] > level - 0.5 * dx)
+    reach = 0.0
+    for a, b in spans:
+        if a > reach + dx:
+            break
+        reach = max(reach, b)
+    if min(tops) < level - 0.5 * dx or reach < L - dx:
+        fail(("physics", "hydrostatic_split"), "hydrostatic_split needs the fluid to start at "
+             f"rest under one still level across the tank; here the fluid at y = {level:g} m "
+             f"spans x = 0 to {reach:g} m of the tank's {L:g} m, so its surface would fall far "
+             "from that level (a dam break), where the split's reference pressure is wrong")
+
+
 def check_geometry(case: Case, *, source: str = "<case>", lines: dict | None = None,
                    overridden: set | None = None) -> None:
     """Cross-field checks: fluid and boundaries inside the tank, enough particles per block,
@@ -783,9 +805,8 @@ def check_geometry(case: Case, *, source: str = "<case>", lines: dict | None = N
                  "for 3% accuracy)")
         if wm.x is not None and not 0 < wm.x < L / 2:
             fail(("wavemaker", "x"), f"paddle position x={wm.x} must lie in (0, {L / 2})")
-    if case.physics.hydrostatic_split and wm is not None:
-        fail(("physics", "hydrostatic_split"), "hydrostatic_split is not measured with waves "
-             "(it assumes the free surface stays near its still level): not with a wavemaker")
+    if case.physics.hydrostatic_split:
+        _check_still_level(case, fail)
     for i, xg in enumerate(case.probes.gauges):
         if not 0 <= xg <= L:
             fail(("probes", "gauges", i), f"gauge x={xg} lies outside the tank [0, {L}]")

@@ -157,14 +157,17 @@ def test_split_reference_pressure_meets_the_hydrostatic_smoothly():
     assert (p, g) == (pytest.approx(rg * 0.5), rg)
 
 
-def test_hydrostatic_split_is_refused_with_a_wavemaker():
-    """Not measured with waves: refused, naming the key; the sway cases carry it."""
+def test_hydrostatic_split_is_refused_for_a_dam_break():
+    """The split needs water at rest under one still level across the tank: a dam-break
+    column is refused naming the key; the wave tank and the sway cases accept it."""
     from sphsim.config import load_case
     from sphsim.errors import CaseError
     from tests.conftest import CASES
     with pytest.raises(CaseError) as e:
-        load_case(CASES / "wave_tank.yaml", ["physics.hydrostatic_split=true"])
-    assert "hydrostatic_split" in str(e.value)
+        load_case(CASES / "dam_break.yaml", ["physics.hydrostatic_split=true"])
+    assert "hydrostatic_split" in str(e.value) and "spans x = 0 to 1 m" in str(e.value)
+    assert load_case(CASES / "wave_tank.yaml",
+                     ["physics.hydrostatic_split=true"]).physics.hydrostatic_split
     case = load_case(CASES / "sway_rectangle.yaml")
     assert case.physics.hydrostatic_split and case.split_onset == pytest.approx(4 * case.h)
     assert load_case(CASES / "sway_rectangle.yaml",

@@ -151,6 +151,10 @@ NOTES = [  # what the rows' dates alone do not say; kept here so a re-run keeps 
     "cases/sway_rectangle.yaml now sets (physics.hydrostatic_split; sway.md, session 8), "
     "alone on the cores. Before it, at dx 0.02 m: sway_0.75 21.0% error (a' 0.331, b' 0.777), "
     "sway_1.25 13.0% (a' 0.043, b' 0.558).",
+    "The WCSPH wave_tank rows dated 10:49-10:52 UTC ran with the hydrostatic split that "
+    "cases/wave_tank.yaml now sets (onset 0.3 m; waves.md, session 9), alone on the cores. "
+    "Before it: dx 0.04 stopped at t = 1.16 s (a particle through a wall; with the split at "
+    "6.86 s), dx 0.02 5.50% error, 24.78 s per simulated second, decay 10.5%/L.",
 ]
 
 

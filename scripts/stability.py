@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -78,9 +79,12 @@ def write_md(rows, size, path, argv):
              "surface flat within dx/4. Expected outcomes: stable, refused at load (a clear "
              "message naming the key), or caught by the health check (diagnosis, output kept). "
              "Wall times are the cost of each check, not speed figures: rows may have shared "
-             "the two cores with other runs (timings: speed_vs_error.md, scaling.md).",
+             "the two cores with other runs (timings: speed_vs_error.md, scaling.md). Rows "
+             "re-run since 2026-12-13 10:00 UTC carry their date; the others were measured "
+             "before (in particular the WCSPH wave rows before cases/wave_tank.yaml set the "
+             "hydrostatic split).",
              "", "| case | scheme | particles | steps | wall [s] | expected | outcome | "
-             "verdict | criteria (value) |", "|---|---|---|---|---|---|---|---|---|"]
+             "verdict | criteria (value) | measured |", "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         crit = "; ".join(f"{'' if c['passed'] else '**FAIL** '}{c['name']} {c['value']:.3g}"
                          for c in r.get("criteria", []))
@@ -89,7 +93,8 @@ def write_md(rows, size, path, argv):
             crit = (msg + ("; " + crit if crit else ""))[:400]
         lines.append(f"| {r['case']} | {r['scheme']} | {r.get('particles', '-')} | "
                      f"{r.get('steps', '-')} | {r['wall_s']:.1f} | {r['expect']} | "
-                     f"{r['outcome']} | {'pass' if r['passed'] else '**FAIL**'} | {crit} |")
+                     f"{r['outcome']} | {'pass' if r['passed'] else '**FAIL**'} | {crit} | "
+                     f"{r.get('measured', '')} |")
     lines += ["", "## Cases", ""]
     for hc in HARD_CASES:
         sets = hc.full if size == "full" else hc.small
@@ -126,6 +131,7 @@ def main(argv=None):
                 continue
             print(f"running {hc.name} ({scheme}, {a.size})", flush=True)
             row = run_hard_case(hc, scheme, a.size, outdir)
+            row["measured"] = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
             rows = [r for r in rows if (r["case"], r["scheme"]) != (hc.name, scheme)] + [row]
             order = {(c.name, s): k for k, c in enumerate(HARD_CASES) for s in ("wcsph", "isph")}
             rows.sort(key=lambda r: order.get((r["case"], r["scheme"]), 999))

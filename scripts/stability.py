@@ -81,8 +81,7 @@ def write_md(rows, size, path, argv):
              "Wall times are the cost of each check, not speed figures: rows may have shared "
              "the two cores with other runs (timings: speed_vs_error.md, scaling.md). Rows "
              "re-run since 2026-12-13 10:00 UTC carry their date; the others were measured "
-             "before (in particular the WCSPH wave rows before cases/wave_tank.yaml set the "
-             "hydrostatic split).",
+             "before.",
              "", "| case | scheme | particles | steps | wall [s] | expected | outcome | "
              "verdict | criteria (value) | measured |", "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:

@@ -378,7 +378,12 @@ class Case(_Model):
 
     @property
     def fluid_depth(self) -> float:
-        return max(b.y[1] for b in self.fluid) - min(b.y[0] for b in self.fluid)
+        return self.still_level - min(b.y[0] for b in self.fluid)
+
+    @property
+    def still_level(self) -> float:
+        """Highest top of the fluid blocks: the still-water level of a tank at rest."""
+        return max(b.y[1] for b in self.fluid)
 
     @property
     def c0(self) -> float:
@@ -706,7 +711,7 @@ def _check_still_level(case: Case, fail) -> None:
     free surface would then fall far from the level and the missing neighbours above it would
     count as p_r, not 0 (solvers/wcsph.py make_rates)."""
     tops = [b.y[1] for b in case.fluid]
-    level = max(tops)
+    level = case.still_level
     dx, L = case.solver.dx, case.domain.length
     spans = sorted((b.x[0], b.x[1]) for b in case.fluid if b.y[1] > level - 0.5 * dx)
     reach = 0.0

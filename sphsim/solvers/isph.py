@@ -129,7 +129,7 @@ class ISPH:
         self.boundary_force = {k: np.zeros(n if self.forces else 1)
                                for k in ("px", "py", "vx", "vy", "dx", "dy")}
         self.force_time = 0.0  # the wall loads come from the pressure of the step from here
-        self.level = max(b.y[1] for b in case.fluid)
+        self.level = case.still_level
         self.pressure = PressureSolver(self.opts)
         self.damping = scene.damping
         self.motions = None

@@ -228,7 +228,7 @@ class WCSPH:
         n = scene.particles.n
         shape = n if self.forces else 1
         self.boundary_force = {k: np.zeros(shape) for k in ("px", "py", "vx", "vy", "dx", "dy")}
-        self.level = max(b.y[1] for b in case.fluid)
+        self.level = case.still_level
         self.rg = ph.rho0 * abs(self.gy)
         self.onset = case.split_onset
         self.split = bool(ph.hydrostatic_split)

@@ -13,14 +13,17 @@ from sphsim.post.waves import harmonic_fit, wave_analysis
 from sphsim.simulation import Simulation
 from tests.conftest import CASES
 
+# the short coarse tank shared by the tests below
+SHORT_TANK = ["solver.dx=0.025", "solver.end_time=5.0", "domain.length=3.0", "fluid[0].x=[0,3.0]",
+              "damping.length=1.2", "wavemaker.ramp_periods=1"]
+
 
 @pytest.fixture(scope="module")
 def tank(tmp_path_factory):
     out = tmp_path_factory.mktemp("wt") / "wt.nc"
     case = load_case(CASES / "wave_tank.yaml", [
-        f"output.path={out}", "solver.dx=0.025", "solver.end_time=5.0", "domain.length=3.0",
-        "fluid[0].x=[0,3.0]", "damping.length=1.2", "wavemaker.ramp_periods=1",
-        "probes.gauges=[1.05,1.3]", "probes.points=[[1.05,0.3]]", "output.snapshot_interval=1.0"])
+        f"output.path={out}", *SHORT_TANK, "probes.gauges=[1.05,1.3]",
+        "probes.points=[[1.05,0.3]]", "output.snapshot_interval=1.0"])
     res = Simulation(case).run()
     assert res.status == "finished"
     r = open_result(out)
@@ -58,9 +61,8 @@ def _seed_kernel_height(tmp_path, split: bool) -> float:
     quartic kernel at h = 1.3 dx."""
     out = tmp_path / f"q{int(split)}.nc"
     case = load_case(CASES / "wave_tank.yaml", [
-        f"output.path={out}", "solver.dx=0.025", "solver.end_time=5.0", "domain.length=3.0",
-        "fluid[0].x=[0,3.0]", "damping.length=1.2", "wavemaker.ramp_periods=1",
-        "probes.gauges=[1.05]", "probes.points=[]", "output.snapshot_interval=5.0",
+        f"output.path={out}", *SHORT_TANK, "probes.gauges=[1.05]", "probes.points=[]",
+        "output.snapshot_interval=5.0",
         "solver.kernel=quartic", "solver.h_factor=1.3", f"physics.hydrostatic_split={split}"])
     assert Simulation(case).run().status == "finished"
     r = open_result(out)

@@ -1,5 +1,6 @@
 # Forced sway of a floating rectangle, B = 0.4 m, T = 0.2 m (B/T = 2, the seed paper's section),
-# at omega' = omega sqrt(B / 2g) = 1.0 (omega = 7.0 rad/s, T = 0.90 s), amplitude B / 20.
+# at omega' = omega sqrt(B / 2g) = 1.0 (omega = 7.0 rad/s, T = 0.90 s), amplitude A = 0.0076 m
+# (B / 52: the default keeps the radiated waves linear, k a = 0.05; at most B / 20).
 # The `sway` block sizes the rest from the radiated wave length L = 2 pi g / omega^2 = 1.26 m
 # (sphsim/sway.py; `sphsim check` prints it): depth L / 2 (deep water for the reference),
 # L of free water and a damping layer of L at each end, dx = T / 10, a ramp of two periods and

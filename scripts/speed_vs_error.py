@@ -155,6 +155,11 @@ NOTES = [  # what the rows' dates alone do not say; kept here so a re-run keeps 
     "cases/wave_tank.yaml now sets (onset 0.3 m; waves.md, session 9), alone on the cores. "
     "Before it: dx 0.04 stopped at t = 1.16 s (a particle through a wall; with the split at "
     "6.86 s), dx 0.02 5.50% error, 24.78 s per simulated second, decay 10.5%/L.",
+    "The sway_1.25 rows dated 13:18-13:19 UTC ran with the amplitude the sway block now sizes "
+    "from the radiated waves' steepness (A = 0.0040 m instead of B / 20 = 0.02 m; sway.md, "
+    "session 10), alone on the cores. Before it, at dx 0.02 m: ISPH 16.6% error (a' 0.015, "
+    "b' 0.535), WCSPH 16.8% (a' 0.060, b' 0.534). The sway_0.75 rows keep B / 20: the sized "
+    "amplitude there is 0.0195 m, 2% smaller.",
 ]
 
 

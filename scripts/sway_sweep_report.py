@@ -3,7 +3,7 @@ resolutions (or solvers): a22' and b22' against omega' beside the potential-flow
 for the circle, Vugts' experimental points), with the error of each point.
 
     python scripts/sway_sweep_report.py OUT.md LABEL=out/sweep_a/sweep.csv LABEL=out/sweep_b/sweep.csv \
-        [--circle] [--note TEXT] [--made COMMAND]
+        [LABEL=earlier_report.csv#RUN] [--circle] [--note TEXT] [--made COMMAND]
 
 Writes OUT.md, OUT.csv and OUT.png (beside OUT.md).
 """
@@ -23,7 +23,11 @@ from sphsim import potential as pt  # noqa: E402
 
 
 def read(path):
-    rows = [r for r in csv.DictReader(open(path)) if r.get("status") == "finished"]
+    """Finished points of a `sphsim sweep` table, or with PATH#RUN the rows of one run of a
+    table this script wrote (to show an earlier sweep beside a new one)."""
+    path, _, run = path.partition("#")
+    rows = [r for r in csv.DictReader(open(path))
+            if r.get("status", "finished") == "finished" and (not run or r.get("run") == run)]
     return sorted(rows, key=lambda r: float(r["omega_prime"]))
 
 

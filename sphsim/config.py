@@ -323,7 +323,11 @@ class Sway(_Model):
     beam: Pos = _f(..., "m", "beam B")
     draft: Pos | None = _f(None, "m", "draft T (rectangle; a circle's is B / 2)")
     omega_prime: Pos = _f(..., "", "omega sqrt(B / 2 g)")
-    amplitude: Pos | None = _f(None, "m", "sway amplitude A (default B / 20)")
+    amplitude: Pos | None = _f(None, "m", "sway amplitude A (default: the smaller of B / 20 and "
+                                          "the amplitude whose radiated waves have the "
+                                          "steepness wave_steepness)")
+    wave_steepness: Annotated[Float, Field(gt=0, le=0.3)] = _f(
+        0.05, "", "k a of the radiated waves (linear theory) that sets the default amplitude")
     ramp_periods: NonNeg = _f(2.0, "periods", "smooth start-up of the motion")
     cycles: Annotated[Float, Field(ge=1)] = _f(
         5.0, "periods", "steady cycles simulated after the ramp and one settling period")

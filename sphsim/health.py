@@ -84,5 +84,8 @@ class HealthCheck:
                              f"{list(self.range)} x rho0 (min {ratio[fluid].min():.4g}, max "
                              f"{ratio[fluid].max():.4g})", t, step, self._pick(parts, out),
                              "compression beyond the weakly compressible limit: raise "
-                             "physics.sound_speed_factor, lower dt, or refine dx")
+                             "physics.sound_speed_factor, lower dt, or refine dx"
+                             if (ratio[out] > self.range[1]).any() else
+                             "expansion (tension): fluid pulled apart, as a splash leaving a "
+                             "wall or a jet falling back at a coarse dx; refine dx or lower dt")
         return None

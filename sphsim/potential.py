@@ -16,7 +16,9 @@ n out of the body) gives sigma_i / 2 + (1 / 2 pi) sum_j sigma_j int_j dG/dn_i ds
 From phi = (1 / 2 pi) int sigma G ds on the body and the sway force F = -int p n_x ds,
 a = -rho Re int phi n_x ds and b = -rho omega Im int phi n_x ds; b also follows from the
 radiated waves, phi -> A+- exp(nu y + i nu |x|), as b = rho omega (|A+|^2 + |A-|^2) / 2, a
-check of the solution. Coefficients as Vugts (1968) gives them: a' = a / (rho A0),
+check of the solution. The radiated wave's elevation per unit sway amplitude (Vugts' wave
+amplitude ratio) is omega^2 |A+-| / g, the same on both sides for a symmetric section.
+Coefficients as Vugts (1968) gives them: a' = a / (rho A0),
 b' = b / (rho A0) sqrt(B / 2g), omega' = omega sqrt(B / 2g), A0 the immersed area.
 
 Irregular frequencies (where the source formulation has no unique solution) are marked, not
@@ -137,6 +139,7 @@ def solve(section: Section, omega: float, g: float = 9.81, rho: float = 1.0) -> 
     return {"omega": omega, "omega_prime": omega * s, "a22": a22, "b22": b22,
             "a22_prime": a22 / (rho * section.area), "b22_prime": b22 / (rho * section.area) * s,
             "b22_prime_energy": b_energy / (rho * section.area) * s,
+            "wave_ratio": omega**2 * 0.5 * (abs(Ap) + abs(Am)) / g,
             "irregular": near_irregular(section, nu)}
 
 

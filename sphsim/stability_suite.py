@@ -59,8 +59,12 @@ HARD_CASES = [
     HardCase("dam_break_impact", "dam break to t = 2 s: impact on the far wall and the "
              "overturning jet", "dam_break.yaml",
              TALL + ["solver.dx=0.02", "solver.end_time=2.0", "output.snapshot_interval=0.05"],
-             TALL + ["solver.dx=0.05", "solver.end_time=1.5", "output.snapshot_interval=0.05"],
-             note="tank walls raised from 3 m to 14 m: the jet that runs up the far (free-slip) "
+             TALL + ["solver.dx=0.04", "solver.end_time=1.5", "output.snapshot_interval=0.05"],
+             note="small size at dx = 0.04: at dx = 0.05 WCSPH was stable on one machine and on "
+                  "another (AMD EPYC, 2026-12-13) caught at t = 1.40 s, two particles by the far "
+                  "wall pulled to 0.64 rho0 as the jet fell back (the run is chaotic, and the "
+                  "compiled loops differ by CPU); "
+                  "tank walls raised from 3 m to 14 m: the jet that runs up the far (free-slip) "
                   "wall leaves it at 11.6 m/s (WCSPH, dx = 0.02, t = 0.8 s) and 14.7 m/s (ISPH, "
                   "t = 0.9 s), above the front's 2 sqrt(g H) = 8.9 m/s, and its tip climbs to "
                   "8.4 m (WCSPH) and 11.4 m (ISPH) by t = 2 s (runs in a 30 m tank, "

@@ -9,7 +9,9 @@ Deep-water radiated waves have length L = 2 pi g / omega^2 and group speed c_g =
   damping_factor L at each end (damping.ends = [left, right]);
 - the body: the rectangle B x (T + freeboard T) centred in the tank, floating at draft T (a
   circle of diameter B: half-immersed, T = B / 2),
-  moved by x(t) = A sin(omega t) with a ramp of ramp_periods periods, A = B / 20 by default;
+  moved by x(t) = A sin(omega t) with a ramp of ramp_periods periods; by default A is the
+  smaller of B / 20 and the amplitude whose radiated waves have the steepness k a =
+  wave_steepness (0.05) by linear theory (`default_amplitude`);
 - dx = T / draft_cells (10 by default), end time = ramp + (1 + cycles) periods;
 - the window of postprocess (sphsim/post/coefficients.py) starts one period after the ramp and
   ends when waves reflected from the end walls could be back, 2 (side + layer) / c_g, which
@@ -30,6 +32,7 @@ from __future__ import annotations
 
 import copy
 import math
+from functools import lru_cache
 
 
 def sizing(sw, g: float = 9.81, dx: float | None = None) -> dict:
@@ -50,7 +53,7 @@ def sizing(sw, g: float = 9.81, dx: float | None = None) -> dict:
     layer = snap(sw.damping_factor * L)
     length = 2.0 * (side + layer) + sw.beam
     freeboard = sw.draft
-    amplitude = sw.amplitude if sw.amplitude is not None else sw.beam / 20.0
+    amplitude = sw.amplitude if sw.amplitude is not None else default_amplitude(sw, omega, g)
     ramp = sw.ramp_periods * period
     return {"omega": omega, "period": period, "wavelength": L, "group_speed": g / (2 * omega),
             "depth": depth, "kd": 2 * math.pi * depth / L, "side": side, "layer": layer,
@@ -59,6 +62,27 @@ def sizing(sw, g: float = 9.81, dx: float | None = None) -> dict:
             "body_y": (depth - sw.draft, depth + freeboard), "amplitude": amplitude,
             "ramp": ramp, "end_time": ramp + (1.0 + sw.cycles) * period,
             "dx": dx}
+
+
+@lru_cache(maxsize=256)
+def _wave_ratio(section: str, beam: float, draft: float, omega: float, g: float) -> float:
+    from . import potential as pt
+    sec = pt.circle(0.5 * beam) if section == "circle" else pt.rectangle(beam, draft)
+    return pt.solve(sec, omega, g)["wave_ratio"]
+
+
+def default_amplitude(sw, omega: float, g: float = 9.81) -> float:
+    """Sway amplitude A = min(B / 20, s / (k R)): R the radiated wave's amplitude per unit sway
+    amplitude of the section in deep water (sphsim/potential.py), k = omega^2 / g, s =
+    sw.wave_steepness. The reference is linear, so the radiated waves must be: at a fixed
+    A = B / 20 the rectangle's waves reach k a = 0.13 at omega' = 1 and 0.40 at omega' = 1.5,
+    near breaking, and there ISPH's b' fell 25% below the potential flow; with A = B / 40, B /
+    80, B / 160 (k a = 0.20, 0.10, 0.05) it read -4.9%, +6.6%, +5.6% (dx = 0.02 m;
+    docs/validation/sway.md, session 10). At low omega' the waves are small and B / 20 keeps
+    the force far above the particle noise."""
+    k = omega * omega / g
+    R = _wave_ratio(sw.section, float(sw.beam), float(sw.draft), float(omega), float(g))
+    return min(sw.beam / 20.0, sw.wave_steepness / (k * R)) if R > 0 else sw.beam / 20.0
 
 
 def _gravity(data) -> float:
@@ -100,7 +124,10 @@ def expand_sway(data: dict) -> dict:
         "name": "body", "x": list(s["body_x"]), "y": list(s["body_y"]), "shape": sw.section,
         "motion": {"type": "sinusoidal", "axis": "x", "amplitude": s["amplitude"],
                    "omega": s["omega"], "ramp": s["ramp"]}}])
-    out.setdefault("damping", {"length": s["layer"], "ends": ["left", "right"]})
+    damping = out.setdefault("damping", {})
+    if isinstance(damping, dict):  # a case that sets only r_max keeps the sized layers
+        damping.setdefault("length", s["layer"])
+        damping.setdefault("ends", ["left", "right"])
     solver = out.setdefault("solver", {})
     if isinstance(solver, dict):
         solver.setdefault("dx", s["dx"])
@@ -126,5 +153,6 @@ def describe(sw, g: float = 9.81, dx: float | None = None) -> str:
             f"T = {s['period']:.4g} s, L = {s['wavelength']:.4g} m; depth {s['depth']:.4g} m "
             f"(kd = {s['kd']:.3g}), tank {s['length']:.4g} m = 2 x ({s['side']:.4g} m water + "
             f"{s['layer']:.4g} m damping) + B (depth, sides, layers in whole dx), dx "
-            f"{s['dx']:.4g} m (proposed: T / {sw.draft_cells:g}), end time "
-            f"{s['end_time']:.4g} s")
+            f"{s['dx']:.4g} m (proposed: T / {sw.draft_cells:g}), amplitude "
+            f"{s['amplitude']:.4g} m (B / {sw.beam / s['amplitude']:.3g}, {s['amplitude'] / s['dx']:.2g} dx), "
+            f"end time {s['end_time']:.4g} s")

@@ -51,13 +51,16 @@ def test_coarse_sway_run_gives_coefficients_beside_the_reference(tmp_path, schem
     with the case's hydrostatic split a' = 0.171, b' = 0.768 (potential 0.145, 0.859; without
     the split 0.129, 0.623, which fails the b' bound); ISPH at dx = 0.02 m: a' = 0.058,
     b' = 0.775 (ISPH's resolution study in docs/validation/sway.md: b' -23, -10, -6% at
-    dx = 0.04, 0.02, 0.01 m)."""
+    dx = 0.04, 0.02, 0.01 m). The amplitude is fixed at B / 20 = 0.02 m, the case's default
+    before the sizing by wave steepness (sphsim/sway.py): at dx = 0.04 m the default (0.0076 m,
+    0.19 dx) leaves WCSPH's force in its particle noise (a' = 0.016 measured)."""
     from sphsim.config import load_case
     from sphsim.post.run import postprocess
     from tests.conftest import CASES
     out = tmp_path / "sw.nc"
     case = load_case(CASES / "sway_rectangle.yaml", [f"output.path={out}", f"solver.dx={dx}",
                                                      "solver.end_time=4.6",
+                                                     "sway.amplitude=0.02",
                                                      f"solver.scheme={scheme}"])
     assert Simulation(case).run().status == "finished"
     s = postprocess(out, tmp_path / "post")["sway"][0]

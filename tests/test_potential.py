@@ -68,6 +68,16 @@ def test_circle_against_ursell_tasai(circle_curve):
             assert ok, (q, x, r[key], ref)
 
 
+def test_wave_amplitude_ratio_against_ursell_tasai(circle_curve):
+    """The radiated wave per unit sway amplitude (which sizes the sway amplitude, sphsim/sway.py)
+    within 3% of Vugts' analytical curve, or its spread over omega' +- 0.01."""
+    w, v = _curves()[("wx", "analytical")]
+    for x, r in zip(*circle_curve):
+        ref = np.interp(x, w, v)
+        lo, hi = sorted((np.interp(x - 0.01, w, v), np.interp(x + 0.01, w, v)))
+        assert abs(r["wave_ratio"] / ref - 1) < 0.03 or lo <= r["wave_ratio"] <= hi, (x, ref)
+
+
 def test_damping_from_pressure_equals_damping_from_radiated_waves(circle_curve):
     for r in circle_curve[1]:
         assert r["b22_prime_energy"] == pytest.approx(r["b22_prime"], rel=0.02)

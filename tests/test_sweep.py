@@ -51,7 +51,7 @@ def test_sway_sizing_follows_the_wave_length():
         assert abs(edge / dx - round(edge / dx)) < 1e-9
     assert body.x[1] - body.x[0] == pytest.approx(0.4)
     assert case.fluid[0].y[1] - body.y[0] == pytest.approx(0.2)
-    assert body.motion.omega == pytest.approx(omega) and body.motion.amplitude == 0.02
+    assert body.motion.omega == pytest.approx(omega)
     assert case.solver.dx == pytest.approx(0.02)
     assert case.damping.ends == ["left", "right"]
     assert abs(case.damping.length - L) <= dx / 2
@@ -62,6 +62,31 @@ def test_sway_sizing_follows_the_wave_length():
     # what the case gives itself wins
     given = case_from_text(SWAY + "  dx: 0.01\n  end_time: 3.0\n")
     assert given.solver.dx == 0.01 and given.solver.end_time == 3.0
+    # ... key by key: a stronger sponge keeps the sized layers at both ends
+    strong = case_from_text(SWAY + "damping:\n  r_max: 20.0\n")
+    assert strong.damping.r_max == 20.0 and strong.damping.ends == ["left", "right"]
+    assert strong.damping.length == case.damping.length
+
+
+def test_sway_amplitude_keeps_the_radiated_waves_linear():
+    """Default A = min(B / 20, s / (k R)): at omega' = 1 the rectangle's waves would reach
+    k a = 0.13 with B / 20, so A is smaller and its waves have k a = s = 0.05; at omega' = 0.5
+    they are small (k a = 0.007) and A stays B / 20; a given amplitude or steepness wins."""
+    from sphsim import potential as pt
+    for wp, steep, want_cap in ((1.0, 0.05, False), (0.5, 0.05, True), (1.5, 0.1, False)):
+        text = SWAY.replace("omega_prime: 1.0", f"omega_prime: {wp}\n  wave_steepness: {steep}")
+        case = case_from_text(text)
+        A = case.boundaries[0].motion.amplitude
+        omega = case.boundaries[0].motion.omega
+        R = pt.solve(pt.rectangle(0.4, 0.2), omega)["wave_ratio"]
+        k = omega**2 / 9.81
+        if want_cap:
+            assert A == pytest.approx(0.02) and k * R * A < steep
+        else:
+            assert A < 0.02 and k * R * A == pytest.approx(steep, rel=1e-6)
+    assert case_from_text(SWAY + "").boundaries[0].motion.amplitude < 0.01
+    given = case_from_text(SWAY.replace("omega_prime: 1.0", "omega_prime: 1.0\n  amplitude: 0.03"))
+    assert given.boundaries[0].motion.amplitude == 0.03
 
 
 def test_bad_sway_block_names_the_key_and_line():

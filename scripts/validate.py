@@ -8,9 +8,9 @@ hour with it, on two cores. `--post-only` redoes the tables from the result file
 `--isph-waves` runs the wave tank with ISPH at dx = 0.01 and 0.005 (H/dx = 5 and 10) instead
 and writes wave_tank_isph.md (about an hour).
 `--sway` runs the sway curves instead (ISPH: the rectangle over omega' = 0.5-1.5 at dx = 0.02
-and over 0.8-1.5 at dx = 0.01, the circle over 0.5-1.5 at dx = 0.02; about 55 minutes) and the
-submerged-circle check, and writes sway_sweep_rectangle.md, sway_sweep_circle.md and
-submerged.md.
+and over 0.7-1.5 at dx = 0.01, the circle over 0.5-1.5 at dx = 0.02; about 70 minutes) and the
+submerged-circle check, and writes sway_sweep_rectangle.md, sway_sweep_circle.md (beside the
+sweeps at a fixed amplitude B / 20 of session 7, sway_sweep_*_b20.csv) and submerged.md.
 """
 
 from __future__ import annotations
@@ -162,7 +162,7 @@ def sway():
     py = [sys.executable]
     subprocess.run(py + [str(ROOT / "scripts" / "submerged_added_mass.py")], check=True)
     sweeps = {"rect": ("sway_rectangle", "0.5:1.5:0.1", []),
-              "rect_dx0.01": ("sway_rectangle", "0.8:1.5:0.1", ["--set", "solver.dx=0.01"]),
+              "rect_dx0.01": ("sway_rectangle", "0.7:1.5:0.1", ["--set", "solver.dx=0.01"]),
               "circ": ("sway_circle", "0.5:1.5:0.1", [])}
     cmds = []
     for name, (case, vary, extra) in sweeps.items():
@@ -175,10 +175,14 @@ def sway():
     subprocess.run(report + [str(DOCS / "sway_sweep_rectangle.md"),
                              f"ISPH dx 0.02={OUT / 'sweep_rect' / 'sweep.csv'}",
                              f"ISPH dx 0.01={OUT / 'sweep_rect_dx0.01' / 'sweep.csv'}",
+                             f"ISPH dx 0.02, A B/20={DOCS / 'sway_sweep_rectangle_b20.csv'}#ISPH dx 0.02",
+                             f"ISPH dx 0.01, A B/20={DOCS / 'sway_sweep_rectangle_b20.csv'}#ISPH dx 0.01",
                              "--made", "python scripts/validate.py --sway (" + "; ".join(cmds[:2]) + ")"],
                    check=True)
     subprocess.run(report + [str(DOCS / "sway_sweep_circle.md"),
-                             f"ISPH dx 0.02={OUT / 'sweep_circ' / 'sweep.csv'}", "--circle",
+                             f"ISPH dx 0.02={OUT / 'sweep_circ' / 'sweep.csv'}",
+                             f"ISPH dx 0.02, A B/20={DOCS / 'sway_sweep_circle_b20.csv'}#ISPH dx 0.02",
+                             "--circle",
                              "--made", f"python scripts/validate.py --sway ({cmds[2]})"],
                    check=True)
 

@@ -77,7 +77,7 @@ def default_amplitude(sw, omega: float, g: float = 9.81) -> float:
     sw.wave_steepness. The reference is linear, so the radiated waves must be: at a fixed
     A = B / 20 the rectangle's waves reach k a = 0.13 at omega' = 1 and 0.40 at omega' = 1.5,
     near breaking, and there ISPH's b' fell 25% below the potential flow; with A = B / 40, B /
-    80, B / 160 (k a = 0.20, 0.10, 0.05) it read -4.9%, +6.6%, +5.6% (dx = 0.02 m;
+    80, B / 160 (k a = 0.20, 0.10, 0.05) it read -5.0%, +6.6%, +5.6% (dx = 0.02 m;
     docs/validation/sway.md, session 10). At low omega' the waves are small and B / 20 keeps
     the force far above the particle noise."""
     k = omega * omega / g

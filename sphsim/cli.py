@@ -338,8 +338,7 @@ def reference(section: str = typer.Option("rectangle", help="rectangle or circle
             raise CaseError(f"--section: expected 'rectangle' or 'circle', got '{section}'")
         if beam <= 0 or draft <= 0 or panels < 8:
             raise CaseError("--beam and --draft must be > 0 and --panels at least 8")
-        sec = (pt.rectangle(beam, draft, panels) if section == "rectangle"
-               else pt.circle(0.5 * beam, panels))
+        sec = pt.section(section, beam, draft, panels)
         from .sweep import parse_values
         ws = parse_values(omega_prime, "", flag="--omega-prime")
         if not all(isinstance(w, float) for w in ws):

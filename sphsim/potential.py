@@ -78,6 +78,13 @@ def rectangle(beam: float, draft: float, n: int = 60) -> Section:
     return Section(pts, beam, beam * draft, "rectangle", draft)
 
 
+def section(shape: str, beam: float, draft: float, n: int | None = None) -> Section:
+    """The section of a sway case or a boundary: "circle" (half-immersed, diameter beam; its
+    draft is beam / 2) or "rectangle"; n panels, or each shape's default."""
+    kw = {} if n is None else {"n": n}
+    return circle(0.5 * beam, **kw) if shape == "circle" else rectangle(beam, draft, **kw)
+
+
 def _wave_part(dx, Y, nu):
     """W = -2 Re F(zeta) - 2 pi i exp(nu zeta) and its derivatives (dW/dx, dW/dY),
     zeta = Y + i |dx|, dx = x - xi."""

@@ -67,8 +67,7 @@ def sizing(sw, g: float = 9.81, dx: float | None = None) -> dict:
 @lru_cache(maxsize=256)
 def _wave_ratio(section: str, beam: float, draft: float, omega: float, g: float) -> float:
     from . import potential as pt
-    sec = pt.circle(0.5 * beam) if section == "circle" else pt.rectangle(beam, draft)
-    return pt.solve(sec, omega, g)["wave_ratio"]
+    return pt.solve(pt.section(section, beam, draft), omega, g)["wave_ratio"]
 
 
 def default_amplitude(sw, omega: float, g: float = 9.81) -> float:

@@ -55,10 +55,7 @@ def radiation_coefficients(t, force, amplitude, omega, window=None, rho=1000.0, 
 def section_of(boundary, draft: float, panels: int = 120):
     """The potential-flow section of a boundary floating at `draft`."""
     from .. import potential as pt
-    beam = boundary.x[1] - boundary.x[0]
-    if boundary.shape == "circle":
-        return pt.circle(0.5 * beam, panels)
-    return pt.rectangle(beam, draft, panels)
+    return pt.section(boundary.shape, boundary.x[1] - boundary.x[0], draft, panels)
 
 
 def sway_analysis(res, window=None) -> list[dict]:

@@ -138,29 +138,36 @@ def waves(scheme="wcsph", dxs=("0.02", "0.01"), doc="wave_tank.md", made="`make 
                 details.append(f"| {g['x']:.3f} | {g['H1']:.4f} | {g['H_error']:+.1%} | "
                                f"{g['H2'] / g['H1']:.3f} | {g['t0']:.1f} - {g['t1']:.1f}{short} |")
         details += ["", f"![gauges]({name}_gauges.png)"]
-        blocks[dx] = {"row": row, "details": details, "made": made}
+        blocks[dx] = {"row": row, "details": details, "made": made,
+                      "measured": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())}
         store.write_text(json.dumps(blocks, indent=1))
     lines = [f"# Wave tank, cases/wave_tank.yaml (h = 0.5 m, T = 1 s, H = 0.05 m, kh = 2.08), "
              f"{scheme.upper()}", "",
              "Made by " + ", ".join(sorted({b["made"] for b in blocks.values()})) +
              " (scripts/validate.py). Targets (issue 3): first-gauge height within 3% of Biesel "
              "at H/dx >= 10, decay below 3% per wave length over four wave lengths, "
-             "reflection below 5%." + (ISPH_DI_NOTE if scheme == "isph" else ""), "",
+             "reflection below 5%." + (ISPH_DI_NOTE if scheme == "isph" else WCSPH_FLOOR_NOTE),
+             "",
              "| dx [m] | H/dx | particles | steps | simulated [s] | wall [s] | wall / simulated s "
-             "| H1 error at first gauge | decay per wave length | K_r |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "| H1 error at first gauge | decay per wave length | K_r | measured |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     order = sorted(blocks, key=float, reverse=True)
-    lines += [blocks[d]["row"] for d in order]
+    lines += [blocks[d]["row"] + f" {blocks[d].get('measured', '')} |" for d in order]
     for d in order:
         lines += blocks[d]["details"]
     (DOCS / doc).write_text("\n".join(lines) + "\n")
     print(f"wrote {DOCS / doc}")
 
 
-ISPH_DI_NOTE = (" ISPH blocks made before 2026-12-13 18:15 UTC ran before the wave cases set "
+ISPH_DI_NOTE = (" ISPH rows with no date in the measured column ran before the wave cases set "
                 "the density-invariant weight 0.1 (solver.isph.density_invariant; waves.md, "
                 "session 12): divergence-free source alone, reproduced with `--set "
                 "solver.isph.density_invariant=0`.")
+
+WCSPH_FLOOR_NOTE = (" WCSPH rows with no date in the measured column ran before the wall "
+                    "pressure floor and the |W| weights of the wall extrapolation (session 13, "
+                    "terms/wall_adami2012.py); `--set physics.wall_pressure_floor=0` restores "
+                    "the old floor, not the weights.")
 
 
 def sway():

@@ -155,6 +155,12 @@ class Physics(_Model):
                    "at the still level to rho0 |g| depth (default 4h)")
     density_diffusion: DensityDiffusion = Field(
         default_factory=DensityDiffusion, description="delta-SPH term")
+    wall_pressure_floor: Annotated[Float, Field(le=0)] = _f(
+        0.0, "rho0 g dx", "WCSPH: lowest pressure of a wall particle extrapolated from the "
+                          "fluid (terms/wall_adami2012.py); 0 is Adami et al.'s clip; -0.5 "
+                          "gives the dry wall rows above still water the mirror of a surface "
+                          "particle's own pressure, so they do not push it off the wall "
+                          "(cases/hydrostatic.yaml), but lets a wall pull a splash")
 
 
 class Shifting(_Model):

@@ -59,14 +59,25 @@ HARD_CASES = [
               "output.series_interval=0.02"],
              ["solver.dx=0.05", "solver.end_time=45", "output.snapshot_interval=1",
               "output.series_interval=0.05"]),
+    HardCase("still_water_clip0", "the still water above with the wall pressure clipped at zero "
+             "(physics.wall_pressure_floor=0, the default outside cases/hydrostatic.yaml)",
+             "hydrostatic.yaml",
+             ["solver.dx=0.025", "solver.end_time=45", "output.snapshot_interval=1",
+              "output.series_interval=0.02", "physics.wall_pressure_floor=0"],
+             ["solver.dx=0.05", "solver.end_time=45", "output.snapshot_interval=1",
+              "output.series_interval=0.05", "physics.wall_pressure_floor=0"],
+             schemes=("wcsph",),
+             note="kept to show why the case sets the floor: the dry wall rows push the top "
+                  "corner particles off the walls"),
     HardCase("still_water_settled", "the still water above, started after a 0.5 s settling "
              "pre-run (solver.settle_time, sphsim/settle.py)", "hydrostatic.yaml",
              ["solver.dx=0.025", "solver.end_time=45", "output.snapshot_interval=1",
               "output.series_interval=0.02", "solver.settle_time=0.5"],
              ["solver.dx=0.05", "solver.end_time=45", "output.snapshot_interval=1",
               "output.series_interval=0.05", "solver.settle_time=0.5"],
-             note="from the lattice WCSPH's top corner particles reach 1.6% of sqrt(g d) at "
-                  "t = 0.11 s (dx = 0.025); settled, 0.03% over the first 0.6 s"),
+             note="from the lattice WCSPH's top corner particles reach 0.76% of sqrt(g d) at "
+                  "t = 0.12 s (dx = 0.025; 1.6% before the wall pressure floor and the |W| "
+                  "weights of terms/wall_adami2012.py, 2026-12-13 20:07 UTC); settled, 0.02%"),
     HardCase("dam_break_impact", "dam break to t = 2 s: impact on the far wall and the "
              "overturning jet", "dam_break.yaml",
              TALL + ["solver.dx=0.02", "solver.end_time=2.0", "output.snapshot_interval=0.05"],

@@ -19,15 +19,11 @@ def test_still_water_100_crossings(tmp_path, scheme):
     row = run_hard_case(by_name("still_water"), scheme, "small", tmp_path)
     c = _crit(row)
     assert row["t"] >= 45.0 - 1e-9
+    # WCSPH from the lattice: 0.92% of sqrt(g d) at the top corners at this dx (2.3% before
+    # the wall pressure floor of terms/wall_adami2012.py; docs/validation/stability.md)
     for name in ("status", "finite", "lost", "outside", "penetration", "mass", "energy", "dt",
-                 "settled speed", "flat surface"):
+                 "still speed", "settled speed", "flat surface"):
         assert c[name]["passed"], c[name]["detail"]
-    if scheme == "isph":
-        assert c["still speed"]["passed"], c["still speed"]["detail"]
-    else:
-        # stated shortfall: WCSPH's start-up from the lattice reaches 2.3% of sqrt(g d) at the
-        # top corners in the first 0.1 s at this dx (docs/validation/stability.md)
-        assert c["still speed"]["value"] < 0.03, c["still speed"]["detail"]
 
 
 @pytest.mark.parametrize("scheme", ["wcsph", "isph"])

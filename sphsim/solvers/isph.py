@@ -174,7 +174,7 @@ class ISPH:
             make_wall_pressure(self.kernel)(parts.x, parts.y, parts.rho, parts.p, parts.kind,
                                             parts.bax, parts.bay, self.cell, self.cell_start,
                                             self.grid.nx, self.h, self.gx, self.gy, self.rho0, B,
-                                            self.gamma)
+                                            self.gamma, 0.0)
         parts.rho[:] = self.rho0
         parts.u1[:] = parts.u
         parts.v1[:] = parts.v

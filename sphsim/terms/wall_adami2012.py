@@ -2,7 +2,22 @@
 
 p_w = [sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf] / sum_f W_wf,   r_wf = x_w - x_f,
 
-clipped at zero so a wall never pulls fluid, and rho_w from the inverse equation of state.
+and rho_w from the inverse equation of state. The weights are |W|: the seed's quartic kernel
+(Liu & Liu 2003) dips below zero for 1.70 h < r < 2 h, and a wall particle in the tank's corner
+block whose only fluid neighbour sits in that ring (at sqrt(5) dx with h = 1.3 dx) had
+sum W < 0 and was given p = 0; the corner fluid particle, pushed less from that side, slid into
+the corner at 1.07% of sqrt(g d) in still water (dx = 0.025 m; 0.08% with |W|).
+
+The pressure is floored at `pmin` (physics.wall_pressure_floor times rho0 |g| dx): zero, as
+Adami et al. clip it so that a wall never pulls fluid, by default. The dry wall rows above a
+free surface extrapolate to negative pressures, and clipped at zero they act on the surface
+particle beside the wall (p_i about rho0 |g| dx / 2) as air at p = 0 would, pushing it off the
+wall and down: 1.6% of sqrt(g d) in still water at dx = 0.025 m, 0.76% with the floor at
+-rho0 |g| dx / 2, where the pair term p_i + p_j of a surface particle in hydrostatic balance
+and a dry wall particle vanishes. The price: a splash at p = 0 that reaches a dry wall is
+pulled toward it (the coarsest dam break, dx = 0.26 m, put a particle through the far wall at
+t = 1.45 s with the floor), so only still-water cases set it (cases/hydrostatic.yaml).
+
 The three layers of wall particles (seed §2.2) then enter continuity and momentum like fluid
 particles. Chosen over the seed's dynamic dummy particles because it holds the fluid at the
 wall without the h-wide gap that dynamic boundaries open, gives the hydrostatic wall pressure
@@ -24,7 +39,7 @@ def make_wall_pressure(kernel: str):
 
     @nb.njit(cache=True, parallel=True)
     def wall_pressure(x, y, rho, p, kind, bax, bay, cell, cell_start, nx, h, gx, gy,
-                      rho0, B, gamma):
+                      rho0, B, gamma, pmin):
         n = x.size
         h2 = 4.0 * h * h
         for i in nb.prange(n):
@@ -45,15 +60,15 @@ def make_wall_pressure(kernel: str):
                     r2 = dx * dx + dy * dy
                     if r2 >= h2:
                         continue
-                    wij = kernel_w(r2 ** 0.5, h, K)
+                    wij = abs(kernel_w(r2 ** 0.5, h, K))
                     sw += wij
                     sp += p[j] * wij
                     srx += rho[j] * dx * wij
                     sry += rho[j] * dy * wij
             if sw > 0.0:
                 pw = (sp + (gx - bax[i]) * srx + (gy - bay[i]) * sry) / sw
-                if pw < 0.0:
-                    pw = 0.0
+                if pw < pmin:
+                    pw = pmin
             else:
                 pw = 0.0
             p[i] = pw

@@ -19,10 +19,6 @@ physics:
   sound_speed_factor: 10.0
   viscosity: {model: artificial, alpha: 0.02}
   density_diffusion: {enabled: true, delta: 0.1}
-  # the dry wall rows above the surface may go down to -rho0 g dx / 2, so that they do not push
-  # the top corner particles off the walls (terms/wall_adami2012.py): from the lattice the
-  # largest speed is 0.76% of sqrt(g d) at dx = 0.025 m instead of 1.6%; WCSPH only
-  wall_pressure_floor: -0.5
 solver:
   scheme: wcsph
   dx: 0.0125

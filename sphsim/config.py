@@ -28,6 +28,14 @@ def _not_bool(v: Any) -> Any:
     return v
 
 
+def _old_floor(v: Any) -> Any:
+    """Results written at commit 6bf7b2f carry physics.wall_pressure_floor as a number (0, in
+    units of rho0 g dx): that was the clip at zero."""
+    if not isinstance(v, bool) and isinstance(v, (int, float)) and v == 0:
+        return "zero"
+    return v
+
+
 Float = Annotated[float, BeforeValidator(_not_bool)]
 Int = Annotated[int, BeforeValidator(_not_bool)]
 Pos = Annotated[Float, Field(gt=0)]
@@ -155,12 +163,11 @@ class Physics(_Model):
                    "at the still level to rho0 |g| depth (default 4h)")
     density_diffusion: DensityDiffusion = Field(
         default_factory=DensityDiffusion, description="delta-SPH term")
-    wall_pressure_floor: Annotated[Float, Field(le=0)] = _f(
-        0.0, "rho0 g dx", "WCSPH: lowest pressure of a wall particle extrapolated from the "
-                          "fluid (terms/wall_adami2012.py); 0 is Adami et al.'s clip; -0.5 "
-                          "gives the dry wall rows above still water the mirror of a surface "
-                          "particle's own pressure, so they do not push it off the wall "
-                          "(cases/hydrostatic.yaml), but lets a wall pull a splash")
+    wall_pressure_floor: Annotated[Literal["mirror", "zero"], BeforeValidator(_old_floor)] = _f(
+        "mirror", "", "WCSPH: lowest pressure of a wall particle extrapolated from the fluid "
+                      "(terms/wall_adami2012.py): 'mirror', minus the mean pressure of its fluid "
+                      "neighbours, so the dry wall rows above still water neither push nor pull "
+                      "the surface particles beside them; 'zero', Adami et al.'s clip")
 
 
 class Shifting(_Model):

@@ -60,24 +60,25 @@ HARD_CASES = [
              ["solver.dx=0.05", "solver.end_time=45", "output.snapshot_interval=1",
               "output.series_interval=0.05"]),
     HardCase("still_water_clip0", "the still water above with the wall pressure clipped at zero "
-             "(physics.wall_pressure_floor=0, the default outside cases/hydrostatic.yaml)",
+             "as Adami et al. do (physics.wall_pressure_floor=zero; the default is the mirror "
+             "floor, terms/wall_adami2012.py)",
              "hydrostatic.yaml",
              ["solver.dx=0.025", "solver.end_time=45", "output.snapshot_interval=1",
-              "output.series_interval=0.02", "physics.wall_pressure_floor=0"],
+              "output.series_interval=0.02", "physics.wall_pressure_floor=zero"],
              ["solver.dx=0.05", "solver.end_time=45", "output.snapshot_interval=1",
-              "output.series_interval=0.05", "physics.wall_pressure_floor=0"],
+              "output.series_interval=0.05", "physics.wall_pressure_floor=zero"],
              schemes=("wcsph",),
-             note="kept to show why the case sets the floor: the dry wall rows push the top "
-                  "corner particles off the walls"),
+             note="kept to show why the floor is the mirror: clipped at zero, the dry wall rows "
+                  "push the top corner particles off the walls"),
     HardCase("still_water_settled", "the still water above, started after a 0.5 s settling "
              "pre-run (solver.settle_time, sphsim/settle.py)", "hydrostatic.yaml",
              ["solver.dx=0.025", "solver.end_time=45", "output.snapshot_interval=1",
               "output.series_interval=0.02", "solver.settle_time=0.5"],
              ["solver.dx=0.05", "solver.end_time=45", "output.snapshot_interval=1",
               "output.series_interval=0.05", "solver.settle_time=0.5"],
-             note="from the lattice WCSPH's top corner particles reach 0.76% of sqrt(g d) at "
-                  "t = 0.12 s (dx = 0.025; 1.6% before the wall pressure floor and the |W| "
-                  "weights of terms/wall_adami2012.py, 2026-12-13 20:07 UTC); settled, 0.02%"),
+             note="from the lattice WCSPH's top corner particles reach 0.75% of sqrt(g d) at "
+                  "t = 0.12 s (dx = 0.025; 1.6% before the mirror floor and the |W| weights of "
+                  "terms/wall_adami2012.py, session 13); settled, 0.02%"),
     HardCase("dam_break_impact", "dam break to t = 2 s: impact on the far wall and the "
              "overturning jet", "dam_break.yaml",
              TALL + ["solver.dx=0.02", "solver.end_time=2.0", "output.snapshot_interval=0.05"],

@@ -1,5 +1,5 @@
 """Settling pre-run (sphsim/settle.py): WCSPH still water started from the lattice has a
-start-up transient at the top corners (0.76% of sqrt(g d) at dx = 0.025 m); after `solver.settle_time` it stays at rest, the clock
+start-up transient at the top corners (0.75% of sqrt(g d) at dx = 0.025 m); after `solver.settle_time` it stays at rest, the clock
 starts at 0 and the boundaries have not moved."""
 
 import numpy as np
@@ -32,8 +32,8 @@ def test_settling_removes_the_start_up_transient(tmp_path):
     v_raw = float(np.max(raw.series["max_velocity"].values)) / G_D
     v_set = float(np.max(settled.series["max_velocity"].values)) / G_D
     t = settled.series["time"].values
-    # measured at dx = 0.025: 0.76% of sqrt(g d) from the lattice (1.6% before the wall
-    # pressure floor of terms/wall_adami2012.py), 0.02% after settling
+    # measured at dx = 0.025: 0.75% of sqrt(g d) from the lattice (1.6% before the mirror
+    # floor of terms/wall_adami2012.py), 0.02% after settling
     assert v_raw > 0.005, v_raw
     assert v_set < 0.002 and v_set < v_raw / 5, (v_set, v_raw)
     assert t[0] == 0.0 and t[-1] == pytest.approx(0.3, abs=0.02)

@@ -19,8 +19,8 @@ def test_still_water_100_crossings(tmp_path, scheme):
     row = run_hard_case(by_name("still_water"), scheme, "small", tmp_path)
     c = _crit(row)
     assert row["t"] >= 45.0 - 1e-9
-    # WCSPH from the lattice: 0.92% of sqrt(g d) at the top corners at this dx (2.3% before
-    # the wall pressure floor of terms/wall_adami2012.py; docs/validation/stability.md)
+    # WCSPH from the lattice: 0.90% of sqrt(g d) at the top corners at this dx (2.3% before
+    # the mirror floor of terms/wall_adami2012.py; docs/validation/stability.md)
     for name in ("status", "finite", "lost", "outside", "penetration", "mass", "energy", "dt",
                  "still speed", "settled speed", "flat surface"):
         assert c[name]["passed"], c[name]["detail"]

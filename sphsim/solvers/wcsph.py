@@ -235,7 +235,7 @@ class WCSPH:
         self.pq = np.empty(0)
         has_boundary = bool(np.any(scene.particles.kind == BOUNDARY))
         self.wall_pressure = make_wall_pressure(so.kernel) if has_boundary else None
-        self.wall_pmin = ph.wall_pressure_floor * ph.rho0 * float(np.hypot(*ph.gravity)) * so.dx
+        self.wall_mirror = 1.0 if ph.wall_pressure_floor == "mirror" else 0.0
         self.damping = scene.damping
         self.motions = None
         self.cell = None
@@ -259,7 +259,7 @@ class WCSPH:
         if self.wall_pressure is not None:
             self.wall_pressure(parts.x, parts.y, parts.rho, parts.p, parts.kind, parts.bax,
                                parts.bay, self.cell, self.cell_start, self.grid.nx, self.h,
-                               self.gx, self.gy, self.rho0, self.B, self.gamma, self.wall_pmin)
+                               self.gx, self.gy, self.rho0, self.B, self.gamma, self.wall_mirror)
         t2 = time.perf_counter()
         pq = parts.p
         if self.split:

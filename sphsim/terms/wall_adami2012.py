@@ -8,15 +8,17 @@ block whose only fluid neighbour sits in that ring (at sqrt(5) dx with h = 1.3 d
 sum W < 0 and was given p = 0; the corner fluid particle, pushed less from that side, slid into
 the corner at 1.07% of sqrt(g d) in still water (dx = 0.025 m; 0.08% with |W|).
 
-The pressure is floored at `pmin` (physics.wall_pressure_floor times rho0 |g| dx): zero, as
-Adami et al. clip it so that a wall never pulls fluid, by default. The dry wall rows above a
-free surface extrapolate to negative pressures, and clipped at zero they act on the surface
-particle beside the wall (p_i about rho0 |g| dx / 2) as air at p = 0 would, pushing it off the
-wall and down: 1.6% of sqrt(g d) in still water at dx = 0.025 m, 0.76% with the floor at
--rho0 |g| dx / 2, where the pair term p_i + p_j of a surface particle in hydrostatic balance
-and a dry wall particle vanishes. The price: a splash at p = 0 that reaches a dry wall is
-pulled toward it (the coarsest dam break, dx = 0.26 m, put a particle through the far wall at
-t = 1.45 s with the floor), so only still-water cases set it (cases/hydrostatic.yaml).
+The pressure is floored at minus the weighted mean pressure of the fluid neighbours, p_w >=
+-mirror * max(sum_f p_f W_wf / sum_f W_wf, 0) (physics.wall_pressure_floor: 'mirror', mirror =
+1, the default; 'zero', mirror = 0, is Adami et al.'s clip at zero, so that a wall never pulls
+fluid). The dry wall rows above a free surface extrapolate to negative pressures; clipped at
+zero they acted on the surface particle beside the wall (p_i about rho0 |g| dx / 2) as air at
+p = 0 would, pushing it off the wall and down: 1.6% of sqrt(g d) in still water at dx =
+0.025 m, 0.75% with the mirror floor, under which the pair term p_i + p_j of a dry wall particle
+and the surface particles around it is zero on average, as the missing air's is. A fixed floor
+(-rho0 |g| dx / 2) did as well in still water but pulled splashes at p = 0 onto dry walls (the
+coarsest dam break, dx = 0.26 m, put a particle through the far wall at t = 1.45 s); the mirror
+of a splash's pressure is zero, and that run stays clean.
 
 The three layers of wall particles (seed §2.2) then enter continuity and momentum like fluid
 particles. Chosen over the seed's dynamic dummy particles because it holds the fluid at the
@@ -39,7 +41,7 @@ def make_wall_pressure(kernel: str):
 
     @nb.njit(cache=True, parallel=True)
     def wall_pressure(x, y, rho, p, kind, bax, bay, cell, cell_start, nx, h, gx, gy,
-                      rho0, B, gamma, pmin):
+                      rho0, B, gamma, mirror):
         n = x.size
         h2 = 4.0 * h * h
         for i in nb.prange(n):
@@ -67,8 +69,9 @@ def make_wall_pressure(kernel: str):
                     sry += rho[j] * dy * wij
             if sw > 0.0:
                 pw = (sp + (gx - bax[i]) * srx + (gy - bay[i]) * sry) / sw
-                if pw < pmin:
-                    pw = pmin
+                floor = -mirror * max(sp / sw, 0.0)
+                if pw < floor:
+                    pw = floor
             else:
                 pw = 0.0
             p[i] = pw

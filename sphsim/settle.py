@@ -3,16 +3,16 @@ the discrete equilibrium of the SPH operators (dynamic relaxation).
 
 A lattice filled with the hydrostatic density is not at rest in SPH: where the kernel is
 truncated (the free surface, and most of all the corners where it meets a wall) the pressure
-gradient and gravity do not balance particle by particle, and WCSPH's still water starts with
-a transient (0.75% of sqrt(g d) at the top corners of cases/hydrostatic.yaml at dx = 0.025 m,
-t = 0.12 s, 1.45% at the coarsest dx = 0.125 m; `docs/validation/stability.md`). With
-`solver.settle_time: T` the solver runs for T with every fluid velocity multiplied by
-exp(-dt / tau) after each step (tau = T / 5), the boundaries held at their t = 0 positions; then the velocities are set to zero, the clock to
-t = 0, and the run starts from the settled positions and densities. Outputs start at t = 0;
-nothing of the pre-run is written. Relaxation before the run is how SPHinXsys prepares its
-particles (particle relaxation) and how DualSPHysics users start still-water cases; it
-changes the initial state, not the equations, so results with and without it are comparable
-only after the transient.
+gradient and gravity do not balance particle by particle, and WCSPH's still water starts with a
+transient (0.75% of sqrt(g d) at the top corners of cases/hydrostatic.yaml at dx = 0.025 m, t =
+0.12 s, 1.45% at the coarsest dx = 0.125 m; `docs/validation/stability.md`). With
+`solver.settle_time: T` the solver runs for T with every fluid velocity multiplied by exp(-dt /
+tau) after each step (tau = T / 5), the boundaries held at their t = 0 positions; then the
+velocities are set to zero, the clock to t = 0, and the run starts from the settled positions
+and densities. Outputs start at t = 0; nothing of the pre-run is written. Relaxation before the
+run is how SPHinXsys prepares its particles (particle relaxation) and how DualSPHysics users
+start still-water cases; it changes the initial state, not the equations, so results with and
+without it are comparable only after the transient.
 """
 
 from __future__ import annotations

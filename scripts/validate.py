@@ -164,10 +164,10 @@ ISPH_DI_NOTE = (" ISPH rows with no date in the measured column ran before the w
                 "session 12): divergence-free source alone, reproduced with `--set "
                 "solver.isph.density_invariant=0`.")
 
-WCSPH_FLOOR_NOTE = (" WCSPH rows with no date in the measured column ran before the wall "
-                    "pressure floor and the |W| weights of the wall extrapolation (session 13, "
-                    "terms/wall_adami2012.py); `--set physics.wall_pressure_floor=0` restores "
-                    "the old floor, not the weights.")
+WCSPH_FLOOR_NOTE = (" WCSPH rows with no date in the measured column ran before the mirror "
+                    "wall pressure floor and the |W| weights of the wall extrapolation "
+                    "(session 13, terms/wall_adami2012.py); `--set "
+                    "physics.wall_pressure_floor=zero` restores the old floor, not the weights.")
 
 
 def sway():

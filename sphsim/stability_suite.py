@@ -25,6 +25,11 @@ COARSE_TANK = ["domain.length=3.0", "fluid[0].x=[0,3.0]", "damping.length=1.2",
                "probes.gauges=[1.05,1.3]", "probes.points=[[1.05,0.3]]"]
 SWAY_OUT = ["output.snapshot_interval=0.25"]
 TALL = ["domain.height=14.0"]
+# still water for 100 gravity-wave crossings of the tank
+STILL_FULL = ["solver.dx=0.025", "solver.end_time=45", "output.snapshot_interval=1",
+              "output.series_interval=0.02"]
+STILL_SMALL = ["solver.dx=0.05", "solver.end_time=45", "output.snapshot_interval=1",
+               "output.series_interval=0.05"]
 
 
 @dataclass
@@ -55,27 +60,21 @@ def _steep_weight(name, weight, what, note):
 HARD_CASES = [
     HardCase("still_water", "still water for 100 gravity-wave crossings (45 s)",
              "hydrostatic.yaml",
-             ["solver.dx=0.025", "solver.end_time=45", "output.snapshot_interval=1",
-              "output.series_interval=0.02"],
-             ["solver.dx=0.05", "solver.end_time=45", "output.snapshot_interval=1",
-              "output.series_interval=0.05"]),
+             STILL_FULL,
+             STILL_SMALL),
     HardCase("still_water_clip0", "the still water above with the wall pressure clipped at zero "
              "as Adami et al. do (physics.wall_pressure_floor=zero; the default is the mirror "
              "floor, terms/wall_adami2012.py)",
              "hydrostatic.yaml",
-             ["solver.dx=0.025", "solver.end_time=45", "output.snapshot_interval=1",
-              "output.series_interval=0.02", "physics.wall_pressure_floor=zero"],
-             ["solver.dx=0.05", "solver.end_time=45", "output.snapshot_interval=1",
-              "output.series_interval=0.05", "physics.wall_pressure_floor=zero"],
+             STILL_FULL + ["physics.wall_pressure_floor=zero"],
+             STILL_SMALL + ["physics.wall_pressure_floor=zero"],
              schemes=("wcsph",),
              note="kept to show why the floor is the mirror: clipped at zero, the dry wall rows "
                   "push the top corner particles off the walls"),
     HardCase("still_water_settled", "the still water above, started after a 0.5 s settling "
              "pre-run (solver.settle_time, sphsim/settle.py)", "hydrostatic.yaml",
-             ["solver.dx=0.025", "solver.end_time=45", "output.snapshot_interval=1",
-              "output.series_interval=0.02", "solver.settle_time=0.5"],
-             ["solver.dx=0.05", "solver.end_time=45", "output.snapshot_interval=1",
-              "output.series_interval=0.05", "solver.settle_time=0.5"],
+             STILL_FULL + ["solver.settle_time=0.5"],
+             STILL_SMALL + ["solver.settle_time=0.5"],
              note="from the lattice WCSPH's top corner particles reach 0.75% of sqrt(g d) at "
                   "t = 0.12 s (dx = 0.025; 1.6% before the mirror floor and the |W| weights of "
                   "terms/wall_adami2012.py, session 13); settled, 0.02%"),

@@ -29,6 +29,7 @@ validate: $(STAMP)
 	$(BIN)/python scripts/isph_vs_wcsph.py --dx 0.02
 	$(BIN)/python scripts/stability.py --size full
 	$(BIN)/python scripts/speed_vs_error.py
+	$(BIN)/python scripts/cfl_study.py --dx 0.04 0.02 --set domain.height=4.0
 	$(BIN)/python scripts/scaling.py
 
 bench: $(STAMP)

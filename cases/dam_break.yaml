@@ -25,6 +25,10 @@ solver:
   dx: 0.01
   kernel: quartic
   end_time: 1.0
+  # ISPH's step follows the front speed, not the sound speed: at cfl 0.4 instead of 0.2 the
+  # dx = 0.01 run takes 1456 steps instead of 3064 and 306 s instead of 547, front error 18.8%
+  # against 18.2% (WCSPH 18.9%), no particle through a wall (docs/validation/cfl_study.md)
+  isph: {cfl: 0.4}
 probes:
   surge_front: true
   boundary_forces: true

@@ -147,23 +147,48 @@ NOTES = [  # what the rows' dates alone do not say; kept here so a re-run keeps 
     "2026-12-13 05:01-05:08 UTC **shared the cores with short diagnostic runs**: their wall "
     "times are high by up to 2-3x (ISPH sway_1.25 at dx 0.02: 42.9 s against 11.3 s in "
     "session 6), so their cost ratios are not to be trusted; their errors are.",
-    "The WCSPH sway rows dated 07:55-08:07 UTC ran with the hydrostatic split that "
-    "cases/sway_rectangle.yaml now sets (physics.hydrostatic_split; sway.md, session 8), "
+    "Since 07:55 UTC the WCSPH sway rows run with the hydrostatic split that "
+    "cases/sway_rectangle.yaml sets (physics.hydrostatic_split; sway.md, session 8), "
     "alone on the cores. Before it, at dx 0.02 m: sway_0.75 21.0% error (a' 0.331, b' 0.777), "
     "sway_1.25 13.0% (a' 0.043, b' 0.558).",
-    "The WCSPH wave_tank rows dated 10:49-10:52 UTC ran with the hydrostatic split that "
-    "cases/wave_tank.yaml now sets (onset 0.3 m; waves.md, session 9), alone on the cores. "
+    "Since 10:49 UTC the WCSPH wave_tank rows run with the hydrostatic split that "
+    "cases/wave_tank.yaml sets (onset 0.3 m; waves.md, session 9), alone on the cores. "
     "Before it: dx 0.04 stopped at t = 1.16 s (a particle through a wall; with the split at "
     "6.86 s), dx 0.02 5.50% error, 24.78 s per simulated second, decay 10.5%/L.",
-    "The sway_1.25 rows dated 13:18-13:19 UTC ran with the amplitude the sway block now sizes "
+    "Since 13:18 UTC the sway_1.25 rows run with the amplitude the sway block sizes "
     "from the radiated waves' steepness (A = 0.0040 m instead of B / 20 = 0.02 m; sway.md, "
     "session 10), alone on the cores. Before it, at dx 0.02 m: ISPH 16.6% error (a' 0.015, "
     "b' 0.535), WCSPH 16.8% (a' 0.060, b' 0.534). The sway_0.75 rows keep B / 20: the sized "
     "amplitude there is 0.0195 m, 2% smaller.",
+    "Session 14 (2026-12-13 23:19 - 2026-12-14 00:10 UTC): all WCSPH rows but wave_tank at "
+    "dx 0.01 (never run: about an hour) re-run with the session-13 wall code (|W| weights and "
+    "the mirror floor, terms/wall_adami2012.py), and the ISPH dam_break rows with the "
+    "case's new `solver.isph.cfl: 0.4` (cfl_study.md). The machine ran slower than in the "
+    "earlier rows: `sphsim bench --steps 1000 --threads 2` gave 94.6 steps/s at 23:55 UTC "
+    "against 185.7 in bench.txt, and the wave tank at dx 0.02 to t = 1 s took 29.4 s with the "
+    "code of the 10:52 UTC row (commit 4358daa) and 29.7 s with this one, back to back: the "
+    "code is not slower, the machine is. Compare wall times within one session's rows only; "
+    "the ISPH / WCSPH ratios of the dam break come from runs 10-40 minutes apart. Before the "
+    "wall change, at the same dx (steps equal within 0.2%): dam_break 0.02 17.71% error, 0.04 "
+    "15.35%; wave_tank 0.02 first gauge -4.2%, decay 9.9%/L (now -5.4%, 9.5%/L); sway_0.75 "
+    "0.02 a' 0.526, b' 0.888 (now 0.513, 0.883); sway_1.25 0.02 a' 0.025, b' 0.677 (now "
+    "0.034, 0.681). ISPH dam_break before cfl 0.4 (cfl 0.2, session 12): dx 0.04 16.24%, "
+    "0.02 17.41%, 0.01 18.20% at 7.5, 41.2 and 522.5 s.",
     "The ISPH wave_tank rows were run before the wave cases set the density-invariant weight "
     "0.1 (solver.isph.density_invariant; waves.md, session 12): they used the divergence-free "
     "source alone, which `--set solver.isph.density_invariant=0` reproduces.",
 ]
+
+
+def _close_in_time(a, b, hours=2.0) -> bool:
+    """Whether two rows were measured within `hours` of each other (the machine's speed drifts
+    by up to 2x over a day: session 14); rows without a date (session 4) only match each other."""
+    from datetime import datetime
+    ta, tb = a.get("measured"), b.get("measured")
+    if ta is None or tb is None:
+        return ta is None and tb is None
+    fmt = "%Y-%m-%d %H:%M UTC"
+    return abs((datetime.strptime(ta, fmt) - datetime.strptime(tb, fmt)).total_seconds()) <= hours * 3600
 
 
 def write(rows, argv):
@@ -202,6 +227,9 @@ def write(rows, argv):
                      f"{r['steps']} | {r['loop_s']:.1f} | - | - | {r['peak_rss_mb']:.0f} | "
                      f"{r['status']} | {r['detail']} | {r.get('measured', '')} |")
     lines += ["", "## Observed convergence order (error ~ dx^p) and cost ratio", "",
+              "A ratio marked * compares rows measured more than two hours apart (or one of "
+              "them before the rows carried a date), when the machine may have run at another "
+              "speed: read it as a rough figure.", "",
               "| case | scheme | p | resolutions | ISPH / WCSPH wall per simulated s (same dx) |",
               "|---|---|---|---|---|"]
     cases = list(dict.fromkeys(r["case"] for r in rows))
@@ -218,7 +246,9 @@ def write(rows, argv):
                     w = [q for q in rows if q["case"] == c and q["scheme"] == "wcsph"
                          and q["dx"] == r["dx"]]
                     if w:
-                        pairs.append(f"dx {r['dx']:g}: {r['wall_per_sim_s'] / w[0]['wall_per_sim_s']:.2f}")
+                        mark = "" if _close_in_time(r, w[0]) else "*"
+                        pairs.append(f"dx {r['dx']:g}: "
+                                     f"{r['wall_per_sim_s'] / w[0]['wall_per_sim_s']:.2f}{mark}")
                 ratio = ", ".join(pairs)
             lines.append(f"| {c} | {s} | {order_of(sub):.2f} | {len(sub)} | {ratio} |")
     n = len(cases)

@@ -195,6 +195,10 @@ class ISPH(_Model):
     """Incompressible SPH: projection (Shao & Lo 2003; Cummins & Rudman 1999) with a pressure
     Poisson equation solved by CG preconditioned with an algebraic multigrid hierarchy."""
 
+    cfl: Optional[Annotated[Float, Field(gt=0, le=1)]] = _f(
+        None, "", "velocity CFL number of the ISPH step, dt <= cfl h / max|v| (default: "
+                  "solver.cfl); lets a case file shared by both schemes give ISPH its own "
+                  "(docs/validation/cfl_study.md)")
     density_invariant: NonNeg = _f(
         0.0, "", "weight of the density-invariant source (Shao & Lo 2003) added to the "
                  "divergence-free one (0: divergence-free only)")
@@ -257,6 +261,13 @@ class Solver(_Model):
         1e-3, "", "the run stops when dt falls below this fraction of the initial dt")
 
     isph: ISPH = Field(default_factory=ISPH, description="options of scheme=isph")
+
+    @property
+    def velocity_cfl(self) -> float:
+        """The CFL number of the scheme in use: solver.isph.cfl for ISPH when given."""
+        if self.scheme == "isph" and self.isph.cfl is not None:
+            return self.isph.cfl
+        return self.cfl
 
     @field_validator("density_range")
     @classmethod

@@ -72,7 +72,7 @@ def estimate(case) -> Estimate:
     vff = math.sqrt(2 * case.g * case.fluid_depth)
     if so.scheme == "isph":  # dt from the velocity and gravity, no sound speed
         dt_rest = so.cfl_force * math.sqrt(case.h / max(case.g, 1e-12))
-        dt_moving = min(dt_rest, so.cfl * case.h / max(vff, 1e-12))
+        dt_moving = min(dt_rest, so.velocity_cfl * case.h / max(vff, 1e-12))
     else:
         dt_rest = so.cfl * case.h / case.c0
         dt_moving = so.cfl * case.h / (case.c0 + vff)
@@ -95,7 +95,7 @@ def estimate(case) -> Estimate:
         if scene.wavemaker is not None:
             wm = scene.wavemaker
             v = max(v, 0.5 * wm.omega * wm.H / math.tanh(wm.k * case.fluid_depth))
-        dt = min(dt_rest, so.cfl * case.h / max(v, 1e-12))
+        dt = min(dt_rest, so.velocity_cfl * case.h / max(v, 1e-12))
     else:
         dt = 0.5 * (dt_rest + dt_moving)
     steps = int(math.ceil((so.end_time + so.settle_time) / dt))  # settling steps too

@@ -2,6 +2,8 @@
 against WCSPH, the dam-break front against Martin & Moyce, shifting on a disordered lattice,
 and a pressure solve that fails stopping the run with a diagnosis."""
 
+import math
+
 import numpy as np
 import pytest
 import scipy.sparse.linalg as spla
@@ -289,3 +291,22 @@ def test_surface_guard_keeps_a_deep_particle_interior(tmp_path):
         counts[guard] = (n0, s.n_surface)
     assert counts[0.0][1] == counts[0.0][0]
     assert counts[3.0][1] == counts[3.0][0] - 1
+
+
+def test_isph_cfl_key_sets_the_velocity_limit_of_isph_only(tmp_path):
+    """solver.isph.cfl replaces solver.cfl in ISPH's velocity limit dt <= cfl h / max|v| (the
+    first step of still water is velocity-limited: v taken as at least sqrt(g H)), and leaves
+    WCSPH's acoustic step alone; cases/dam_break.yaml sets it to 0.4."""
+    dts = {}
+    for scheme, sets in (("isph", []), ("isph", ["solver.isph.cfl=0.4"]),
+                         ("wcsph", []), ("wcsph", ["solver.isph.cfl=0.4"])):
+        case = load_case(CASES / "hydrostatic.yaml", [f"solver.scheme={scheme}", "solver.dx=0.05",
+                                                   f"output.path={tmp_path / 'r.nc'}", *sets])
+        sim = Simulation(case, overwrite=True)
+        sim.solver.prepare(sim.state)
+        dts[scheme, bool(sets)] = sim.solver.stable_dt(sim.state.particles, case.solver)
+    h, v = 1.3 * 0.05, math.sqrt(9.81 * 0.5)
+    assert dts["isph", False] == pytest.approx(0.2 * h / v, rel=1e-9)
+    assert dts["isph", True] == pytest.approx(0.4 * h / v, rel=1e-9)
+    assert dts["wcsph", True] == dts["wcsph", False]
+    assert load_case(CASES / "dam_break.yaml", ["solver.scheme=isph"]).solver.velocity_cfl == 0.4

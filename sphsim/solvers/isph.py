@@ -291,7 +291,7 @@ class ISPH:
                      else "ruge_stuben")
             raise SolverDiverged(Diagnosis(
                 str(e), state.t, state.step, [], "the free surface fragmented or particles "
-                "clustered: lower solver.cfl, enable shifting and collision control, or try "
+                "clustered: lower solver.cfl (solver.isph.cfl), enable shifting and collision control, or try "
                 f"solver.isph.amg = {other}")) from None
         self.p_by_id = sol
         unknown = code >= 0
@@ -352,7 +352,7 @@ class ISPH:
             vmax = max(vmax, self.v_start)
         dt = so.cfl_force * np.sqrt(self.h / max(amax, self.g, 1e-12))
         if vmax > 0:
-            dt = min(dt, so.cfl * self.h / vmax)
+            dt = min(dt, so.velocity_cfl * self.h / vmax)
         if self.nu > 0:
             dt = min(dt, so.cfl_viscous * self.h**2 / self.nu)
         if self.alpha > 0:

@@ -95,8 +95,12 @@ def main(argv=None):
 
 def write_table(rows, path, args):
     lines = ["# ISPH against WCSPH at equal dx", "",
-             f"Made by `python scripts/isph_vs_wcsph.py {args}` on the project's 2-core machine.",
-             "Wall time per simulated second is the run loop's time (JIT and set-up apart).", "",
+             f"Made by `python scripts/isph_vs_wcsph.py {args}` on the project's 2-core machine, "
+             f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, one run at a time.",
+             "Wall time per simulated second is the run loop's time (JIT and set-up apart); "
+             "the machine's speed drifts by up to 2x from one session to the next "
+             "(speed_vs_error.md), so compare the rows of one table. The dam break runs ISPH "
+             "at the case's solver.isph.cfl = 0.4 (cfl_study.md).", "",
              "## Dam break (cases/dam_break.yaml), front against Martin & Moyce (1952)", "",
              "| scheme | dx [m] | particles | steps | wall / simulated s | front max err | "
              "with T + 0.175 | CG its mean / max | AMG builds | status |",

@@ -71,13 +71,13 @@ NOTES = [
     "case: at fine dx the wave tank's ISPH step is velocity-limited too (h / max|v| near the "
     "force limit at dx 0.01), and its wave-height results were not re-run at a longer step.",
     "",
-    "Timings vary from run to run on this machine: the dx 0.02, cfl 0.2 run took 41.2 s in "
-    "speed_vs_error.md (02:51 UTC), 54.7 s at 22:57 UTC in the 3 m tank and 64.2 s here, "
-    "each alone on the cores; compare rows of one call.",
+    "Timings vary from session to session on this machine: the dx 0.02, cfl 0.2 run took "
+    "41.2 s in session 12 (02:51 UTC, the speed_vs_error.md row it then had), 54.7 s at 22:57 "
+    "UTC in the 3 m tank and 64.2 s here, each alone on the cores; compare rows of one call.",
 ]
 
 
-def write(rows, argv):
+def write(rows):
     lines = ["# ISPH time step: velocity CFL against error and cost", "",
              "Made by `python scripts/cfl_study.py` (the commands of the rows below) on the "
              "project's 2-core machine, one run at a time. Error as in speed_vs_error.md (dam break: the largest relative error of "
@@ -140,11 +140,11 @@ def main(argv=None):
         row["command"] = "python scripts/cfl_study.py " + " ".join(argv)
         rows = [r for r in rows if (r["case"], r["scheme"], r["dx"], r["cfl"]) != key] + [row]
         rows.sort(key=lambda r: (r["case"], r["scheme"], -r["dx"], r["cfl"]))
-        write(rows, argv)
+        write(rows)
         print(f"  {row['status']}: error {row['error']:.4g}, {row['loop_s']:.1f} s, "
               f"{row['stability']}", flush=True)
     if rows:
-        write(rows, argv)
+        write(rows)
     return 0
 
 

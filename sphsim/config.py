@@ -242,7 +242,8 @@ class Solver(_Model):
         "quartic", "", "smoothing kernel: Liu & Liu quartic (seed) or Wendland C2; support 2h")
     h_factor: Annotated[Float, Field(ge=1.0, le=2.0)] = _f(1.3, "", "smoothing length h / dx")
     cfl: Annotated[Float, Field(gt=0, le=1)] = _f(
-        0.2, "", "CFL number: dt <= cfl h / (c0 + max|v|) (wcsph), cfl h / max|v| (isph)")
+        0.2, "", "CFL number: dt <= cfl h / (c0 + max|v|) (wcsph), cfl h / max|v| (isph, "
+                 "unless solver.isph.cfl is given)")
     cfl_force: Annotated[Float, Field(gt=0, le=1)] = _f(
         0.25, "", "force limit: dt <= cfl_force sqrt(h / max|a|)")
     cfl_viscous: Annotated[Float, Field(gt=0, le=1)] = _f(

@@ -291,8 +291,8 @@ class ISPH:
                      else "ruge_stuben")
             raise SolverDiverged(Diagnosis(
                 str(e), state.t, state.step, [], "the free surface fragmented or particles "
-                "clustered: lower solver.cfl (solver.isph.cfl), enable shifting and collision control, or try "
-                f"solver.isph.amg = {other}")) from None
+                "clustered: lower solver.cfl (solver.isph.cfl), enable shifting and collision "
+                f"control, or try solver.isph.amg = {other}")) from None
         self.p_by_id = sol
         unknown = code >= 0
         pn[unknown] = sol[ids[unknown]]

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -112,7 +111,7 @@ def main(argv=None):
     ap.add_argument("--work", default=str(ROOT / "out" / "cfl_study"))
     ap.add_argument("--again", action="store_true")
     a = ap.parse_args(argv)
-    from speed_vs_error import STUDY
+    from speed_vs_error import STUDY, run_child
     file, _, sets = STUDY[a.case]
     work = Path(a.work)
     work.mkdir(parents=True, exist_ok=True)
@@ -127,13 +126,9 @@ def main(argv=None):
                                         f"solver.cfl={cfl}", f"output.path={out}"]
                 + ([f"solver.isph.cfl={cfl}"] if a.scheme == "isph" else [])}
         print(f"running {key}", flush=True)
-        p = subprocess.run([sys.executable, str(ROOT / "scripts" / "speed_vs_error.py"), "--one",
-                            json.dumps(spec)], capture_output=True, text=True)
-        got = [ln[4:] for ln in p.stdout.splitlines() if ln.startswith("ROW ")]
-        if p.returncode != 0 or not got:
-            print(f"  failed (exit {p.returncode}): {p.stderr[-2000:]}", flush=True)
+        row = run_child(spec)
+        if row is None:
             continue
-        row = json.loads(got[0])
         row["cfl"] = cfl
         row.update(_criteria(out))
         row["measured"] = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())

@@ -110,6 +110,18 @@ def one(spec: dict) -> dict:
     return row
 
 
+def run_child(spec: dict) -> dict | None:
+    """`one(spec)` in a child process (its own peak memory, a crash costs one row); None, with
+    the child's error printed, when it failed."""
+    p = subprocess.run([sys.executable, __file__, "--one", json.dumps(spec)],
+                       capture_output=True, text=True)
+    got = [ln[4:] for ln in p.stdout.splitlines() if ln.startswith("ROW ")]
+    if p.returncode != 0 or not got:
+        print(f"  failed (exit {p.returncode}): {p.stderr[-2000:]}", flush=True)
+        return None
+    return json.loads(got[0])
+
+
 def plan(only, dx_only=None, scheme_only=None):
     runs = []
     for name, (file, dxs, sets) in STUDY.items():
@@ -301,13 +313,9 @@ def main(argv=None):
         spec["out"] = str(work / f"{spec['case']}_{spec['scheme']}_{spec['dx']:g}.nc")
         spec["sets"] = spec["sets"] + [f"output.path={spec['out']}"]
         print(f"running {key}", flush=True)
-        p = subprocess.run([sys.executable, __file__, "--one", json.dumps(spec)],
-                           capture_output=True, text=True)
-        got = [ln[4:] for ln in p.stdout.splitlines() if ln.startswith("ROW ")]
-        if p.returncode != 0 or not got:
-            print(f"  failed (exit {p.returncode}): {p.stderr[-2000:]}", flush=True)
+        row = run_child(spec)
+        if row is None:
             continue
-        row = json.loads(got[0])
         row["measured"] = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
         row["command"] = "python scripts/speed_vs_error.py " + " ".join(argv)
         rows = [r for r in rows if (r["case"], r["scheme"], r["dx"]) != key] + [row]

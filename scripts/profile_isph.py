@@ -5,12 +5,13 @@ per-step medians by a few per cent).
 
 Usage: python scripts/profile_isph.py [--case cases/wave_tank.yaml] [--dx 0.01] [--steps 40]
        [--threads 2] [--set KEY=VALUE ...] [--resume RESULT.nc] [--amg KIND] [--rtol R]
+       [--refresh on|off]
 
 The first steps of a run (still water, a fresh AMG hierarchy) are cheaper than those of a
 developed flow; --resume RESULT.nc profiles from the checkpoint of an earlier run instead (the
 case and --set overrides must be those of that run; the files are copied, not changed);
---amg and --rtol switch the pressure solver's preconditioner and tolerance after the resume
-(solver.isph options cannot change on a resume).
+--amg, --rtol and --refresh switch the pressure solver's preconditioner, tolerance and Galerkin
+refresh after the resume (solver.isph options cannot change on a resume).
 """
 
 from __future__ import annotations
@@ -37,6 +38,7 @@ def main(argv=None):
     ap.add_argument("--resume", default=None, help="result file whose checkpoint to start from")
     ap.add_argument("--amg", default=None, choices=["smoothed_aggregation", "ruge_stuben", "none"])
     ap.add_argument("--rtol", type=float, default=None)
+    ap.add_argument("--refresh", choices=["on", "off"], default=None)
     a = ap.parse_args(argv)
     import shutil
 
@@ -64,9 +66,12 @@ def main(argv=None):
             so.pressure.kind, so.pressure.M = a.amg, None
         if a.rtol:
             so.pressure.rtol = a.rtol
+        if a.refresh:
+            so.pressure.refresh = a.refresh == "on"
         so.step(st, st.dt)
         rows = []
         t0_sim = st.t
+        st0 = dict(so.pressure.stats)
         for _ in range(a.steps):
             before = dict(so.timers)
             t0 = time.perf_counter()
@@ -76,7 +81,12 @@ def main(argv=None):
             total = time.perf_counter() - t0
             rows.append({**{k: so.timers[k] - before[k] for k in so.timers}, "step": total})
         n = st.particles.n
-    print(f"{Path(a.case).name} dx={a.dx} threads={a.threads} amg={so.pressure.kind} rtol={so.pressure.rtol:g}: {n} "
+        st1 = so.pressure.stats
+        solver_line = (f"  CG iterations {(st1['total_iterations'] - st0['total_iterations']) / a.steps:.1f}"
+                       f" a step; {st1['rebuilds'] - st0['rebuilds']} AMG builds, "
+                       f"{st1['refreshes'] - st0['refreshes']} refreshes")
+    print(f"{Path(a.case).name} dx={a.dx} threads={a.threads} amg={so.pressure.kind} "
+          f"rtol={so.pressure.rtol:g} refresh={so.pressure.refresh}: {n} "
           f"particles, {a.steps} steps "
           f"from t = {t0_sim:.3g} s; per step: median (mean, which counts the occasional AMG "
           f"rebuild)")
@@ -84,6 +94,7 @@ def main(argv=None):
         v = np.median([r[k] for r in rows])
         mu = np.mean([r[k] for r in rows])
         print(f"  {k:13s} {1e3 * v:8.2f} ms ({1e3 * mu:8.2f})  {1e9 * v / n:8.1f} ns/particle")
+    print(solver_line)
 
 
 if __name__ == "__main__":

@@ -216,6 +216,10 @@ class ISPH(_Model):
                  "this factor times the count right after the last rebuild")
     rebuild_every: Annotated[Int, Field(ge=1)] = _f(
         50, "steps", "rebuild the AMG hierarchy at least this often")
+    refresh: bool = _f(
+        True, "", "between rebuilds, recompute the hierarchy's coarse matrices from each new "
+                  "system with its interpolation kept (Galerkin refresh, about a quarter of a "
+                  "rebuild's cost); off: the last hierarchy is used as it is")
     free_surface: Literal["arc", "divergence", "density"] = _f(
         "arc", "", "free-surface detection (Dirichlet pressure there): arc method (Dilts 2000), divergence "
                    "of position < 1.5, or kernel sum < 0.9")

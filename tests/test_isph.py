@@ -108,6 +108,38 @@ def test_vcycle_preconditioner_is_symmetric(system, amg):
     u, v = rng.standard_normal((2, A.shape[0]))
     a, b = u @ (ps.M @ v), v @ (ps.M @ u)
     assert abs(a - b) <= 1e-10 * (abs(a) + abs(b))
+    ps._refresh(A * 1.01)  # the Galerkin refresh keeps it symmetric
+    a, b = u @ (ps.M @ v), v @ (ps.M @ u)
+    assert abs(a - b) <= 1e-10 * (abs(a) + abs(b))
+
+
+@pytest.mark.parametrize("amg", ["smoothed_aggregation", "ruge_stuben"])
+def test_refreshed_hierarchy_follows_a_changed_surface(system, amg):
+    """A new set of free-surface (Dirichlet) particles changes the system's rows; the
+    hierarchy kept from the old system, with its coarse matrices recomputed from the new one
+    (solver.isph.refresh), needs fewer CG iterations than the same hierarchy used as it is,
+    and reaches the tolerance."""
+    s, parts, code = system
+    A, b = _assemble(s, parts, code, 0.0, -9810.0, np.zeros(parts.n))
+    fluid = code == UNKNOWN_FLUID
+    top = parts.y[fluid].max()
+    code2 = code.copy()
+    code2[fluid & (parts.y > top - 1.5 * 0.05)] = DIRICHLET  # the next row down is surface too
+    A2, b2 = _assemble(s, parts, code2, 0.0, -9810.0, np.zeros(parts.n))
+    its = {}
+    for refresh in (False, True):
+        opts = load_case(CASES / "hydrostatic.yaml", [f"solver.isph.amg={amg}",
+                                                       f"solver.isph.refresh={refresh}",
+                                                       "solver.isph.rebuild_factor=100"]).solver.isph
+        ps = PressureSolver(opts)
+        ps.solve(A, b, np.zeros(parts.n))
+        x2 = ps.solve(A2, b2, np.zeros(parts.n))
+        assert ps.stats["rebuilds"] == 1 and ps.stats["refreshes"] == int(refresh)
+        assert np.linalg.norm(A2 @ x2 - b2) <= 1.01 * opts.rtol * np.linalg.norm(b2)
+        its[refresh] = ps.stats["iterations"]
+    assert its[True] < its[False], its
+
+
 @pytest.fixture(scope="module")
 def still(tmp_path_factory):
     out = {}

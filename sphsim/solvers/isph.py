@@ -82,6 +82,8 @@ SERIES = {"ppe_iterations": ("1", "CG iterations of the last pressure solve"),
           "ppe_setup_time": ("s", "wall time spent building AMG hierarchies so far"),
           "ppe_solve_time": ("s", "wall time spent in CG so far"),
           "ppe_rebuilds": ("1", "AMG hierarchies built so far"),
+          "ppe_refreshes": ("1", "Galerkin refreshes of the AMG hierarchy so far (coarse "
+                                 "matrices recomputed, interpolation kept)"),
           "surface_particles": ("1", "fluid particles flagged as free surface (Dirichlet)"),
           "particles_reflected": ("1", "fluid particles put back out of a wall so far "
                                        "(terms/reflection.py)")}
@@ -363,6 +365,7 @@ class ISPH:
         st = self.pressure.stats
         return {"ppe_iterations": float(st["iterations"]), "ppe_residual": st["residual"],
                 "ppe_setup_time": st["setup_time"], "ppe_solve_time": st["solve_time"],
-                "ppe_rebuilds": float(st["rebuilds"]), "surface_particles": float(self.n_surface),
+                "ppe_rebuilds": float(st["rebuilds"]), "ppe_refreshes": float(st["refreshes"]),
+                "surface_particles": float(self.n_surface),
                 "particles_reflected": float(self.n_reflected)}
 

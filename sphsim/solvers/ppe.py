@@ -139,6 +139,25 @@ def _system_row(K, i, x, y, m, rho, code, order, cell, cell_start, nx, h, gx, gy
     return diag, rhs, k
 
 
+@nb.njit(cache=True)
+def _system_count(i, x, y, code, cell, cell_start, nx, h):
+    """Number of off-diagonal entries of row i in `make_system`: the unknown neighbours within
+    2h, found by distance alone (the first pass only sizes the rows)."""
+    h2 = 4.0 * h * h
+    k = 0
+    ci = cell[i]
+    for dyc in range(-1, 2):
+        row = ci + dyc * nx
+        for j in range(cell_start[row - 1], cell_start[row + 2]):
+            if j == i or code[j] < 0:
+                continue
+            dx = x[i] - x[j]
+            dy = y[i] - y[j]
+            if dx * dx + dy * dy < h2:
+                k += 1
+    return k
+
+
 @lru_cache(maxsize=None)
 def make_system(kernel: str):
     """Assembly of the ISPH pressure system over all particles, rows and columns numbered by
@@ -175,9 +194,7 @@ def make_system(kernel: str):
         for i in nb.prange(n):
             k = 1
             if code[i] >= 0:
-                _, _, k = _system_row(K, i, x, y, m, rho, code, order, cell, cell_start, nx, h,
-                                      gx, gy, pd, None, None, 0)
-                k += 1
+                k += _system_count(i, x, y, code, cell, cell_start, nx, h)
             count[order[i] + 1] = k
         indptr = np.cumsum(count)
         cols = np.empty(indptr[-1], np.int64)
@@ -253,12 +270,12 @@ class SolveFailed(RuntimeError):
 
 class PressureSolver:
     """CG on the pressure system, preconditioned by a pyamg hierarchy that is kept from step to
-    step (the system changes slowly and its numbering is fixed) and rebuilt, with
-    `rebuild: cost` (default), once the time spent on iterations beyond the count right after
-    the last rebuild adds up to that rebuild's set-up time (the break-even rule of renting
-    against buying).
-    With `rebuild: iterations` it is rebuilt when the count grows past `rebuild_factor` times
-    the count after the last rebuild (and by more than 4). Either way at least every
+    step (the system changes slowly and its numbering is fixed), its coarse matrices
+    recomputed from each new system (`refresh`, see `_refresh`), and rebuilt, with
+    `rebuild: iterations` (default), when the count grows past `rebuild_factor` times the
+    count after the last rebuild (and by more than 4); with `rebuild: cost`, once the time
+    spent on iterations beyond that count adds up to the last rebuild's set-up time (the
+    break-even rule of renting against buying). Either way at least every
     `rebuild_every` solves. Warm start from the previous pressure. When CG fails with a fresh
     hierarchy, Jacobi-preconditioned CG is tried with four times the iterations (AMG
     hierarchies are fragile when the free surface fragments); when that fails too,
@@ -270,9 +287,9 @@ class PressureSolver:
     Henson & McCormick 2000, ch. 10; Saad 2003, sec. 13.2), at half the sweeps of pyamg's
     default symmetric sweeps before and after (for smoothed aggregation the default is block
     Gauss-Seidel, which costs 2.6 times more per V-cycle on the wave tank's system:
-    docs/validation/amg.md). The stale hierarchy is used as it is: replacing its fine matrix
-    with `change_solve_matrix` would reset the smoother to a forward sweep on both sides
-    (pyamg 5.4), which is not symmetric."""
+    docs/validation/amg.md). The refresh builds its own levels rather than call pyamg's
+    `change_solve_matrix`, which replaces the fine matrix alone and resets the smoother to a
+    forward sweep on both sides (pyamg 5.4), which is not symmetric."""
 
     def __init__(self, opts):
         _single_thread_blas()
@@ -282,19 +299,23 @@ class PressureSolver:
         self.policy = opts.rebuild
         self.factor = opts.rebuild_factor
         self.every = opts.rebuild_every
+        self.refresh = opts.refresh
+        self.ml = None
         self.M = None
         self.base = None
         self.age = 0
         self.last_setup = 0.0
         self.excess = 0.0
         self.stats = {"iterations": 0, "residual": 0.0, "setup_time": 0.0, "solve_time": 0.0,
-                      "rebuilds": 0, "fallbacks": 0, "total_iterations": 0, "solves": 0}
+                      "rebuilds": 0, "refreshes": 0, "fallbacks": 0, "total_iterations": 0,
+                      "solves": 0}
 
     def _build(self, A):
         import time
 
         import pyamg
         t0 = time.perf_counter()
+        ml = None
         if self.kind == "smoothed_aggregation":
             ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=100,
                                                    **SMOOTHING)
@@ -307,7 +328,38 @@ class PressureSolver:
         self.last_setup = time.perf_counter() - t0
         self.stats["setup_time"] += self.last_setup
         self.stats["rebuilds"] += 1
-        self.M, self.base, self.age, self.excess = M, None, 0, 0.0
+        self.ml, self.M, self.base, self.age, self.excess = ml, M, None, 0, 0.0
+
+    def _refresh(self, A):
+        """Galerkin refresh: the kept hierarchy's interpolation P and restriction R = P^T with
+        the coarse matrices recomputed from the new system, A_(l+1) = R_l A_l P_l, and a new
+        coarsest-level inverse. The particles' coupling changes a little each step, and the
+        surface particles' rows switch between identity and Laplacian; a hierarchy used as it
+        is goes stale within one or two steps (dam break, dx = 0.02 m: 8 CG iterations fresh,
+        15 a step later, 30 six steps later), while the refreshed one keeps 9-13 for 15 steps
+        at a quarter of a rebuild's cost (6 against 23 ms; docs/validation/amg.md). The V-cycle
+        stays symmetric (R = P^T, symmetric A_l, the same smoothers)."""
+        import time
+
+        from pyamg.multilevel import MultilevelSolver
+        from pyamg.relaxation.smoothing import change_smoothers
+        t0 = time.perf_counter()
+        levels = []
+        Ak = A
+        for old in self.ml.levels[:-1]:
+            lv = MultilevelSolver.Level()
+            lv.A, lv.P, lv.R = Ak, old.P, old.R
+            levels.append(lv)
+            Ak = (old.R @ Ak @ old.P).tocsr()
+        lv = MultilevelSolver.Level()
+        lv.A = Ak
+        levels.append(lv)
+        ml = MultilevelSolver(levels, coarse_solver="pinv")
+        change_smoothers(ml, SMOOTHING["presmoother"], SMOOTHING["postsmoother"])
+        self.M = ml.aspreconditioner(cycle="V")
+        t = time.perf_counter() - t0
+        self.stats["setup_time"] += t
+        self.stats["refreshes"] += 1
 
     def _cg(self, A, b, x0, M, maxiter):
         import time
@@ -328,8 +380,11 @@ class PressureSolver:
     def solve(self, A, b, x0):
         """x with A x = b to the relative tolerance; raises SolveFailed."""
         st = self.stats
-        if self.M is None or self.age >= self.every:
+        if self.M is None or self.age >= self.every or self.ml is not None and \
+                self.ml.levels[0].A.shape != A.shape:
             self._build(A)
+        elif self.refresh and self.ml is not None:
+            self._refresh(A)
         x, info, its = self._cg(A, b, x0, self.M, self.maxiter)
         fresh = self.age == 0
         if info != 0 and not fresh:

@@ -115,10 +115,10 @@ def test_vcycle_preconditioner_is_symmetric(system, amg):
 
 @pytest.mark.parametrize("amg", ["smoothed_aggregation", "ruge_stuben"])
 def test_refreshed_hierarchy_follows_a_changed_surface(system, amg):
-    """A new set of free-surface (Dirichlet) particles changes the system's rows; the
-    hierarchy kept from the old system, with its coarse matrices recomputed from the new one
-    (solver.isph.refresh), needs fewer CG iterations than the same hierarchy used as it is,
-    and reaches the tolerance."""
+    """A new set of free-surface (Dirichlet) particles changes the system's rows. The hierarchy
+    kept from the old system needs more iterations on it; with solver.isph.refresh the next
+    solve recomputes its coarse matrices from the new system and needs fewer, reaching the
+    tolerance. Solves as fast as the first one (still water) trigger no refresh."""
     s, parts, code = system
     A, b = _assemble(s, parts, code, 0.0, -9810.0, np.zeros(parts.n))
     fluid = code == UNKNOWN_FLUID
@@ -133,11 +133,16 @@ def test_refreshed_hierarchy_follows_a_changed_surface(system, amg):
                                                        "solver.isph.rebuild_factor=100"]).solver.isph
         ps = PressureSolver(opts)
         ps.solve(A, b, np.zeros(parts.n))
+        fresh = ps.stats["iterations"]
+        ps.solve(A, b, np.zeros(parts.n))
+        ps.solve(A2, b2, np.zeros(parts.n))  # the kept hierarchy as it is: slower
+        stale = ps.stats["iterations"]
+        assert stale > fresh and ps.stats["refreshes"] == 0
         x2 = ps.solve(A2, b2, np.zeros(parts.n))
         assert ps.stats["rebuilds"] == 1 and ps.stats["refreshes"] == int(refresh)
         assert np.linalg.norm(A2 @ x2 - b2) <= 1.01 * opts.rtol * np.linalg.norm(b2)
         its[refresh] = ps.stats["iterations"]
-    assert its[True] < its[False], its
+    assert its[True] < its[False] and its[False] == stale, its
 
 
 @pytest.fixture(scope="module")

@@ -271,7 +271,9 @@ class SolveFailed(RuntimeError):
 class PressureSolver:
     """CG on the pressure system, preconditioned by a pyamg hierarchy that is kept from step to
     step (the system changes slowly and its numbering is fixed), its coarse matrices
-    recomputed from each new system (`refresh`, see `_refresh`), and rebuilt, with
+    recomputed from each new system (`refresh`, see `_refresh`) once a solve has taken more
+    iterations than the one right after the last rebuild (still water never does), and
+    rebuilt (a hierarchy not refreshed yet gets a refresh first), with
     `rebuild: iterations` (default), when the count grows past `rebuild_factor` times the
     count after the last rebuild (and by more than 4); with `rebuild: cost`, once the time
     spent on iterations beyond that count adds up to the last rebuild's set-up time (the
@@ -300,6 +302,7 @@ class PressureSolver:
         self.factor = opts.rebuild_factor
         self.every = opts.rebuild_every
         self.refresh = opts.refresh
+        self.slowed = False
         self.ml = None
         self.M = None
         self.base = None
@@ -380,11 +383,13 @@ class PressureSolver:
     def solve(self, A, b, x0):
         """x with A x = b to the relative tolerance; raises SolveFailed."""
         st = self.stats
+        refreshed = False
         if self.M is None or self.age >= self.every or self.ml is not None and \
                 self.ml.levels[0].A.shape != A.shape:
             self._build(A)
-        elif self.refresh and self.ml is not None:
+        elif self.refresh and self.ml is not None and self.slowed:
             self._refresh(A)
+            refreshed = True
         x, info, its = self._cg(A, b, x0, self.M, self.maxiter)
         fresh = self.age == 0
         if info != 0 and not fresh:
@@ -408,12 +413,16 @@ class PressureSolver:
         if self.M is not None:
             if fresh or self.base is None:
                 self.base = max(its, 1)
-            elif self.policy == "cost":
-                self.excess += max(its - self.base, 0) * self.last_solve / max(its, 1)
-                if self.excess > self.last_setup:
+            else:
+                if self.policy == "cost":
+                    self.excess += max(its - self.base, 0) * self.last_solve / max(its, 1)
+                    over = self.excess > self.last_setup
+                else:
+                    over = its > max(self.factor * self.base, self.base + 4)
+                # a hierarchy that has not been refreshed yet gets a refresh before a rebuild
+                if over and (refreshed or not self.refresh or self.ml is None):
                     self.M = None
-            elif its > max(self.factor * self.base, self.base + 4):
-                self.M = None
+            self.slowed = self.slowed or its > self.base
             self.age += 1
         return x
 

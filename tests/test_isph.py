@@ -145,6 +145,28 @@ def test_refreshed_hierarchy_follows_a_changed_surface(system, amg):
     assert its[True] < its[False] and its[False] == stale, its
 
 
+def test_stale_hierarchy_is_refreshed_before_it_is_rebuilt(system):
+    """A solve slow enough for the rebuild rule, made with a hierarchy not refreshed since its
+    build, is followed by a refresh, not a rebuild; without the refresh it is rebuilt."""
+    s, parts, code = system
+    A, b = _assemble(s, parts, code, 0.0, -9810.0, np.zeros(parts.n))
+    fluid = code == UNKNOWN_FLUID
+    code2 = code.copy()
+    code2[fluid & (parts.y > parts.y[fluid].max() - 1.5 * 0.05)] = DIRICHLET
+    A2, b2 = _assemble(s, parts, code2, 0.0, -9810.0, np.zeros(parts.n))
+    for refresh in (True, False):
+        opts = load_case(CASES / "hydrostatic.yaml", ["solver.isph.amg=ruge_stuben",
+                                                       f"solver.isph.refresh={refresh}",
+                                                       "solver.isph.rebuild_factor=1.0"]).solver.isph
+        ps = PressureSolver(opts)
+        ps.solve(A, b, np.zeros(parts.n))
+        fresh = ps.stats["iterations"]
+        ps.solve(A2, b2, np.zeros(parts.n))
+        assert ps.stats["iterations"] > fresh + 4  # past the rebuild rule
+        ps.solve(A2, b2, np.zeros(parts.n))
+        assert (ps.stats["rebuilds"], ps.stats["refreshes"]) == ((1, 1) if refresh else (2, 0))
+
+
 @pytest.fixture(scope="module")
 def still(tmp_path_factory):
     out = {}

@@ -186,7 +186,7 @@ NOTES = [  # what the rows' dates alone do not say; kept here so a re-run keeps 
     "0.02 a' 0.526, b' 0.888 (now 0.513, 0.883); sway_1.25 0.02 a' 0.025, b' 0.677 (now "
     "0.034, 0.681). ISPH dam_break before cfl 0.4 (cfl 0.2, session 12): dx 0.04 16.24%, "
     "0.02 17.41%, 0.01 18.20% at 7.5, 41.2 and 522.5 s.",
-    "Session 15 (2026-12-14 01:15 - 02:16 UTC; bench 91.8 steps/s at 01:13, the machine as "
+    "Session 15 (2026-12-14 01:15 - 03:29 UTC; bench 91.8 steps/s at 01:13, the machine as "
     "slow as in session 14): the WCSPH wave_tank row at dx 0.01 (first run; 36 min; tests and "
     "one-thread ISPH runs shared the cores for about 10 of them, which can slow a two-thread "
     "run to half speed: its wall time may be high by up to about 15%, so ISPH's 7.5x there is "
@@ -201,7 +201,11 @@ NOTES = [  # what the rows' dates alone do not say; kept here so a re-run keeps 
     "density-invariant weight 0.1 at 01:15 without the refresh: 0.04 8.84%, 0.02 7.20% "
     "(11.3 s, 53.4 s), 0.01 1.82% (302.7 s); the session-12 rows, with the divergence-free "
     "source alone: 0.04 5.09%, 0.02 6.03%. At dx 0.02 a change as small as the "
-    "preconditioner's moves the first gauge by half a point.",
+    "preconditioner's moves the first gauge by half a point. The ISPH rows of dam_break and "
+    "wave_tank were run once more at 03:19-03:29 UTC with the final refresh rule and the "
+    "V-cycle applied without pyamg's two residual products (ppe.vcycle, amg.md): before it "
+    "(02:00-02:16) dam_break 0.04 6.37, 0.02 31.18, 0.01 232.76 s per simulated second; "
+    "wave_tank 0.04 1.49, 0.02 6.81, 0.01 36.11, first gauge -8.8%, -7.8%, -1.9%.",
 ]
 
 

@@ -322,10 +322,10 @@ class PressureSolver:
         if self.kind == "smoothed_aggregation":
             ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=100,
                                                    **SMOOTHING)
-            M = ml.aspreconditioner(cycle="V")
+            M = vcycle(ml)
         elif self.kind == "ruge_stuben":
             ml = pyamg.ruge_stuben_solver(A, max_coarse=100, **SMOOTHING)
-            M = ml.aspreconditioner(cycle="V")
+            M = vcycle(ml)
         else:
             M = _jacobi(A)
         self.last_setup = time.perf_counter() - t0
@@ -359,7 +359,7 @@ class PressureSolver:
         levels.append(lv)
         ml = MultilevelSolver(levels, coarse_solver="pinv")
         change_smoothers(ml, SMOOTHING["presmoother"], SMOOTHING["postsmoother"])
-        self.M = ml.aspreconditioner(cycle="V")
+        self.M = vcycle(ml)
         t = time.perf_counter() - t0
         self.stats["setup_time"] += t
         self.stats["refreshes"] += 1
@@ -437,6 +437,27 @@ def _single_thread_blas():
     import scipy.linalg  # noqa: F401
     from threadpoolctl import threadpool_limits
     threadpool_limits(limits=1, user_api="blas")
+
+
+def vcycle(ml):
+    """One V-cycle of the pyamg hierarchy `ml` from a zero guess, as a LinearOperator for CG.
+    pyamg's own `aspreconditioner` runs `solve(b, maxiter=1)`, which also forms the residual
+    b - A x before and after the cycle for its stopping test: two fine-level products per CG
+    iteration that the preconditioner does not use. This applies the cycle alone (pyamg's
+    `MultilevelSolver.__solve`, the same operator); with a pyamg that lacks it, pyamg's."""
+    import scipy.sparse.linalg as spla
+    cycle = getattr(ml, "_MultilevelSolver__solve", None)
+    if cycle is None or len(ml.levels) == 1:
+        return ml.aspreconditioner(cycle="V")
+    A = ml.levels[0].A
+
+    def apply(b):
+        b = np.ravel(b)
+        x = np.zeros_like(b)
+        cycle(0, x, b, "V")
+        return x
+
+    return spla.LinearOperator(A.shape, matvec=apply, dtype=A.dtype)
 
 
 def _jacobi(A):

@@ -145,6 +145,21 @@ def test_refreshed_hierarchy_follows_a_changed_surface(system, amg):
     assert its[True] < its[False] and its[False] == stale, its
 
 
+@pytest.mark.parametrize("amg", ["smoothed_aggregation", "ruge_stuben"])
+def test_vcycle_is_pyamgs_preconditioner_without_its_residuals(system, amg):
+    """ppe.vcycle applies the same operator as pyamg's aspreconditioner (which also forms
+    residuals for a stopping test), to round-off."""
+    s, parts, code = system
+    A, _ = _assemble(s, parts, code, 0.0, -9810.0, np.zeros(parts.n))
+    opts = load_case(CASES / "hydrostatic.yaml", [f"solver.isph.amg={amg}"]).solver.isph
+    ps = PressureSolver(opts)
+    ps._build(A)
+    r = np.random.default_rng(5).standard_normal(A.shape[0])
+    ref = ps.ml.aspreconditioner(cycle="V") @ r
+    assert len(ps.ml.levels) > 1
+    np.testing.assert_allclose(ps.M @ r, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+
+
 def test_stale_hierarchy_is_refreshed_before_it_is_rebuilt(system):
     """A solve slow enough for the rebuild rule, made with a hierarchy not refreshed since its
     build, is followed by a refresh, not a rebuild; without the refresh it is rebuilt."""

@@ -340,8 +340,9 @@ class PressureSolver:
         surface particles' rows switch between identity and Laplacian; a hierarchy used as it
         is goes stale within one or two steps (dam break, dx = 0.02 m: 8 CG iterations fresh,
         15 a step later, 30 six steps later), while the refreshed one keeps 9-13 for 15 steps
-        at a quarter of a rebuild's cost (6 against 23 ms; docs/validation/amg.md). The V-cycle
-        stays symmetric (R = P^T, symmetric A_l, the same smoothers)."""
+        at a quarter to a half of a rebuild's cost (6 against 23 ms there, 21 against 37 ms at
+        dx = 0.01 m; docs/validation/amg.md). The V-cycle stays symmetric (R = P^T, symmetric
+        A_l, the same smoothers)."""
         import time
 
         from pyamg.multilevel import MultilevelSolver

@@ -50,6 +50,17 @@ def _assemble(s, parts, code, gx, gy, pd):
     return A, b
 
 
+def _two_systems(s, parts, code):
+    """The still tank's system, and the same with the fluid row below the surface made
+    Dirichlet too (a free surface that moved down a row), for the hierarchy-reuse tests."""
+    A, b = _assemble(s, parts, code, 0.0, -9810.0, np.zeros(parts.n))
+    fluid = code == UNKNOWN_FLUID
+    code2 = code.copy()
+    code2[fluid & (parts.y > parts.y[fluid].max() - 1.5 * 0.05)] = DIRICHLET
+    A2, b2 = _assemble(s, parts, code2, 0.0, -9810.0, np.zeros(parts.n))
+    return A, b, A2, b2
+
+
 def test_system_symmetric_positive_definite(system):
     s, parts, code = system
     A, _ = _assemble(s, parts, code, 0.0, 0.0, np.zeros(parts.n))
@@ -120,12 +131,7 @@ def test_refreshed_hierarchy_follows_a_changed_surface(system, amg):
     solve recomputes its coarse matrices from the new system and needs fewer, reaching the
     tolerance. Solves as fast as the first one (still water) trigger no refresh."""
     s, parts, code = system
-    A, b = _assemble(s, parts, code, 0.0, -9810.0, np.zeros(parts.n))
-    fluid = code == UNKNOWN_FLUID
-    top = parts.y[fluid].max()
-    code2 = code.copy()
-    code2[fluid & (parts.y > top - 1.5 * 0.05)] = DIRICHLET  # the next row down is surface too
-    A2, b2 = _assemble(s, parts, code2, 0.0, -9810.0, np.zeros(parts.n))
+    A, b, A2, b2 = _two_systems(s, parts, code)
     its = {}
     for refresh in (False, True):
         opts = load_case(CASES / "hydrostatic.yaml", [f"solver.isph.amg={amg}",
@@ -164,11 +170,7 @@ def test_stale_hierarchy_is_refreshed_before_it_is_rebuilt(system):
     """A solve slow enough for the rebuild rule, made with a hierarchy not refreshed since its
     build, is followed by a refresh, not a rebuild; without the refresh it is rebuilt."""
     s, parts, code = system
-    A, b = _assemble(s, parts, code, 0.0, -9810.0, np.zeros(parts.n))
-    fluid = code == UNKNOWN_FLUID
-    code2 = code.copy()
-    code2[fluid & (parts.y > parts.y[fluid].max() - 1.5 * 0.05)] = DIRICHLET
-    A2, b2 = _assemble(s, parts, code2, 0.0, -9810.0, np.zeros(parts.n))
+    A, b, A2, b2 = _two_systems(s, parts, code)
     for refresh in (True, False):
         opts = load_case(CASES / "hydrostatic.yaml", ["solver.isph.amg=ruge_stuben",
                                                        f"solver.isph.refresh={refresh}",

@@ -61,6 +61,11 @@ def _two_systems(s, parts, code):
     return A, b, A2, b2
 
 
+def _pressure_solver(*sets):
+    """A PressureSolver with the still tank's solver.isph options and these overrides."""
+    return PressureSolver(load_case(CASES / "hydrostatic.yaml", list(sets)).solver.isph)
+
+
 def test_system_symmetric_positive_definite(system):
     s, parts, code = system
     A, _ = _assemble(s, parts, code, 0.0, 0.0, np.zeros(parts.n))
@@ -134,10 +139,8 @@ def test_refreshed_hierarchy_follows_a_changed_surface(system, amg):
     A, b, A2, b2 = _two_systems(s, parts, code)
     its = {}
     for refresh in (False, True):
-        opts = load_case(CASES / "hydrostatic.yaml", [f"solver.isph.amg={amg}",
-                                                       f"solver.isph.refresh={refresh}",
-                                                       "solver.isph.rebuild_factor=100"]).solver.isph
-        ps = PressureSolver(opts)
+        ps = _pressure_solver(f"solver.isph.amg={amg}", f"solver.isph.refresh={refresh}",
+                              "solver.isph.rebuild_factor=100")
         ps.solve(A, b, np.zeros(parts.n))
         fresh = ps.stats["iterations"]
         ps.solve(A, b, np.zeros(parts.n))
@@ -146,7 +149,7 @@ def test_refreshed_hierarchy_follows_a_changed_surface(system, amg):
         assert stale > fresh and ps.stats["refreshes"] == 0
         x2 = ps.solve(A2, b2, np.zeros(parts.n))
         assert ps.stats["rebuilds"] == 1 and ps.stats["refreshes"] == int(refresh)
-        assert np.linalg.norm(A2 @ x2 - b2) <= 1.01 * opts.rtol * np.linalg.norm(b2)
+        assert np.linalg.norm(A2 @ x2 - b2) <= 1.01 * ps.rtol * np.linalg.norm(b2)
         its[refresh] = ps.stats["iterations"]
     assert its[True] < its[False] and its[False] == stale, its
 
@@ -172,10 +175,8 @@ def test_stale_hierarchy_is_refreshed_before_it_is_rebuilt(system):
     s, parts, code = system
     A, b, A2, b2 = _two_systems(s, parts, code)
     for refresh in (True, False):
-        opts = load_case(CASES / "hydrostatic.yaml", ["solver.isph.amg=ruge_stuben",
-                                                       f"solver.isph.refresh={refresh}",
-                                                       "solver.isph.rebuild_factor=1.0"]).solver.isph
-        ps = PressureSolver(opts)
+        ps = _pressure_solver("solver.isph.amg=ruge_stuben", f"solver.isph.refresh={refresh}",
+                              "solver.isph.rebuild_factor=1.0")
         ps.solve(A, b, np.zeros(parts.n))
         fresh = ps.stats["iterations"]
         ps.solve(A2, b2, np.zeros(parts.n))

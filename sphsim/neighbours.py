@@ -10,9 +10,13 @@ ring, or leaves the grid, is put in the overflow bucket `ncell` that no loop vis
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
+from typing import NamedTuple
 
 import numba as nb
 import numpy as np
+
+from .kernels import kernel_dwdr, kernel_id, kernel_w
 
 
 @dataclass(frozen=True)
@@ -77,42 +81,76 @@ def bin_particles(x, y, active, xmin, ymin, size, nx, ny):
     return perm, cell_start, cell, outside
 
 
-@nb.njit(cache=True, parallel=True)
-def neighbour_lists(x, y, cell, cell_start, nx, ncell, radius):
-    """CSR neighbour lists (offsets, indices) within `radius`, i itself included.
+class Pairs(NamedTuple):
+    """Neighbour pairs within the kernel support 2h, CSR by particle: the neighbours of i are
+    j[start[i]:start[i + 1]] (i itself and LOST particles left out), in the cell order of the
+    gather loop, with the kernel values of each pair w = W(r_ij) and f = W'(r_ij) / r_ij (0
+    for coincident particles, whose direction is undefined), so that grad_i W_ij = f x_ij."""
 
-    Works on arrays already sorted by `bin_particles`; used by tests against a brute-force
-    search and by solvers that assemble matrices.
-    """
-    n = x.size
-    r2 = radius * radius
-    counts = np.zeros(n + 1, np.int64)
-    for i in nb.prange(n):
-        c = cell[i]
-        if c >= ncell:
-            continue
+    start: np.ndarray
+    j: np.ndarray
+    w: np.ndarray
+    f: np.ndarray
+
+
+@nb.njit(cache=True, parallel=True)
+def _count_pairs(x, y, cell, cell_start, nx, ncell, r2max, count):
+    for i in nb.prange(x.size):
         k = 0
-        for dy in range(-1, 2):
-            row = c + dy * nx
-            for j in range(cell_start[row - 1], cell_start[row + 2]):
-                ddx = x[i] - x[j]
-                ddy = y[i] - y[j]
-                if ddx * ddx + ddy * ddy < r2:
-                    k += 1
-        counts[i + 1] = k
-    offsets = np.cumsum(counts)
-    indices = np.empty(offsets[-1], np.int64)
-    for i in nb.prange(n):
-        c = cell[i]
-        if c >= ncell:
-            continue
-        k = offsets[i]
-        for dy in range(-1, 2):
-            row = c + dy * nx
-            for j in range(cell_start[row - 1], cell_start[row + 2]):
-                ddx = x[i] - x[j]
-                ddy = y[i] - y[j]
-                if ddx * ddx + ddy * ddy < r2:
-                    indices[k] = j
-                    k += 1
-    return offsets, indices
+        ci = cell[i]
+        if ci < ncell:
+            for dyc in range(-1, 2):
+                row = ci + dyc * nx
+                for j in range(cell_start[row - 1], cell_start[row + 2]):
+                    dx = x[i] - x[j]
+                    dy = y[i] - y[j]
+                    if dx * dx + dy * dy < r2max and j != i:
+                        k += 1
+        count[i + 1] = k
+
+
+@lru_cache(maxsize=None)
+def _make_fill(K: int):
+    @nb.njit(cache=True, parallel=True)
+    def fill(x, y, cell, cell_start, nx, ncell, h, start, jj, w, f):
+        h2 = 4.0 * h * h
+        for i in nb.prange(x.size):
+            ci = cell[i]
+            if ci >= ncell:
+                continue
+            k = start[i]
+            for dyc in range(-1, 2):
+                row = ci + dyc * nx
+                for j in range(cell_start[row - 1], cell_start[row + 2]):
+                    dx = x[i] - x[j]
+                    dy = y[i] - y[j]
+                    r2 = dx * dx + dy * dy
+                    if r2 < h2 and j != i:
+                        r = r2 ** 0.5
+                        jj[k] = j
+                        w[k] = kernel_w(r, h, K)
+                        f[k] = kernel_dwdr(r, h, K) / r if r > 0.0 else 0.0
+                        k += 1
+
+    return fill
+
+
+def pair_list(x, y, cell, cell_start, grid: Grid, h: float, kernel: str) -> Pairs:
+    """The pairs within 2h of particles sorted by `bin_particles` (those in the overflow
+    bucket have none and are nobody's neighbour). One gather over the cells here, so that the
+    several sums of an ISPH step (free surface, shifting, prediction, pressure matrix,
+    gradient) run over about 19 pairs a particle instead of the 61 candidates of the 3 x 3
+    cells and take W and W' from the list rather than evaluate them each time: 1.3 against
+    6.7 ms for the renormalised gradient of the dam break at dx = 0.01 m (23,618 particles,
+    2 threads), for 8 ms to build the list (docs/validation/isph_profile.md, session 16).
+    Memory: 20 bytes a pair."""
+    n = x.size
+    count = np.zeros(n + 1, np.int64)
+    _count_pairs(x, y, cell, cell_start, grid.nx, grid.ncell, 4.0 * h * h, count)
+    start = np.cumsum(count)
+    m = int(start[-1])
+    jj = np.empty(m, np.int32)
+    w = np.empty(m)
+    f = np.empty(m)
+    _make_fill(kernel_id(kernel))(x, y, cell, cell_start, grid.nx, grid.ncell, h, start, jj, w, f)
+    return Pairs(start, jj, w, f)

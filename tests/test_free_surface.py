@@ -6,7 +6,7 @@ reported beside it (scripts/free_surface_report.py writes the table)."""
 import numpy as np
 import pytest
 
-from sphsim.neighbours import Grid, bin_particles
+from sphsim.neighbours import Grid, bin_particles, pair_list
 from sphsim.particles import BOUNDARY, FLUID, Particles
 from sphsim.scene import tank_walls
 from sphsim.terms.free_surface import _arcs_cover, detect
@@ -140,8 +140,8 @@ def test_dry_walls_are_the_walls_above_the_water_line():
     p.reorder(perm)
     surface = detect(p, cell, cs, g, H, "quartic", radius=RADIUS * DX)["arc"]
     out = np.zeros(p.n, np.int8)
-    dry_walls(p.x, p.y, p.kind, surface.astype(np.int8), cell, cs, g.nx, H, 0.0, 1.0,
-              0.5 * DX, out)
+    pr = pair_list(p.x, p.y, cell, cs, g, H, "quartic")
+    dry_walls(p.x, p.y, p.kind, surface.astype(np.int8), pr.start, pr.j, 0.0, 1.0, 0.5 * DX, out)
     dry = out == 1
     walls = p.kind == BOUNDARY
     assert not np.any(dry & (p.y < 0.3)), "a wall below the water line was taken as dry"

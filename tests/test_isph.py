@@ -9,6 +9,7 @@ import pytest
 import scipy.sparse.linalg as spla
 
 from sphsim.config import load_case
+from sphsim.neighbours import pair_list
 from sphsim.particles import BOUNDARY, FLUID
 from sphsim.post.dam_break import front_comparison
 from sphsim.post.hydrostatic import hydrostatic_comparison
@@ -38,15 +39,16 @@ def system(tmp_path_factory):
     code[parts.kind == FLUID] = UNKNOWN_FLUID
     code[surf] = DIRICHLET
     reach = np.zeros(parts.n, np.int8)
-    wall_reach(parts.x, parts.y, parts.kind, s.cell, s.cell_start, s.grid.nx, s.h, reach)
+    pr = pair_list(parts.x, parts.y, s.cell, s.cell_start, s.grid, s.h, "quartic")
+    wall_reach(parts.kind, pr.start, pr.j, reach)
     code[(parts.kind == BOUNDARY) & (reach == 1)] = UNKNOWN_WALL
     return s, parts, code
 
 
 def _assemble(s, parts, code, gx, gy, pd):
     b = np.zeros(parts.n)
-    A = system_matrix(parts, code, s.cell, s.cell_start, s.grid, s.h, "quartic",
-                      np.full(parts.n, gx), np.full(parts.n, gy), pd, b)
+    pr = pair_list(parts.x, parts.y, s.cell, s.cell_start, s.grid, s.h, "quartic")
+    A = system_matrix(parts, code, pr, s.h, np.full(parts.n, gx), np.full(parts.n, gy), pd, b)
     return A, b
 
 

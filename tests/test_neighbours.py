@@ -3,29 +3,46 @@
 import numpy as np
 import pytest
 
-from sphsim.neighbours import Grid, bin_particles, neighbour_lists
+from sphsim.kernels import dwdr_quartic, w_quartic
+from sphsim.neighbours import Grid, bin_particles, pair_list
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
-def test_neighbour_lists_match_brute_force(seed):
+def test_pair_list_matches_brute_force(seed):
+    """The pairs within 2h are those of a brute-force search (i itself and the particles in
+    the overflow bucket left out), with the kernel values of each pair."""
     rng = np.random.default_rng(seed)
     n = 1500
-    radius = 0.05
+    h = 0.025
     x = rng.uniform(0, 1, n)
     y = rng.uniform(0, 0.6, n)
     x[:20] = x[20]  # coincident and clustered particles
-    g = Grid.around(0, 1, 0, 0.6, radius)
+    y[:20] = y[20]
+    x[-5:] = 7.0  # off the grid: overflow bucket
+    g = Grid.around(0, 1, 0, 0.6, 2 * h)
     perm, cs, cell, outside = bin_particles(x, y, np.ones(n, bool), g.xmin, g.ymin, g.size,
                                             g.nx, g.ny)
     assert sorted(perm) == list(range(n))
-    assert not outside.any()
+    assert outside.sum() == 5
     xs, ys = x[perm], y[perm]
     assert np.all(np.diff(cell) >= 0)
-    off, idx = neighbour_lists(xs, ys, cell, cs, g.nx, g.ncell, radius)
+    pr = pair_list(xs, ys, cell, cs, g, h, "quartic")
     d2 = (xs[:, None] - xs[None, :]) ** 2 + (ys[:, None] - ys[None, :]) ** 2
+    ok = outside == 0
     for i in range(n):
-        brute = set(np.flatnonzero(d2[i] < radius**2))
-        assert set(idx[off[i]:off[i + 1]]) == brute
+        got = pr.j[pr.start[i]:pr.start[i + 1]]
+        if not ok[i]:
+            assert got.size == 0
+            continue
+        brute = np.flatnonzero((d2[i] < 4 * h * h) & ok)
+        assert set(got) == set(brute) - {i}
+        assert got.size == len(set(got))
+        r = np.sqrt(d2[i, got])
+        np.testing.assert_allclose(pr.w[pr.start[i]:pr.start[i + 1]],
+                                   [w_quartic(v, h) for v in r], rtol=1e-12, atol=0)
+        f = np.array([dwdr_quartic(v, h) / v if v > 0 else 0.0 for v in r])
+        np.testing.assert_allclose(pr.f[pr.start[i]:pr.start[i + 1]], f, rtol=1e-12, atol=0)
+    assert np.any(pr.f == 0.0), "the coincident particles should have a pair with f = 0"
 
 
 def test_particles_leaving_grid_go_to_overflow():

@@ -6,7 +6,7 @@ import pyamg
 import pytest
 import scipy.sparse.linalg as spla
 
-from sphsim.neighbours import Grid, bin_particles
+from sphsim.neighbours import Grid, bin_particles, pair_list
 from sphsim.particles import Particles
 from sphsim.solvers.ppe import laplacian_matrix
 
@@ -26,7 +26,7 @@ def lattice():
                                       g.nx, g.ny)
     p.reorder(perm)
     inner = (p.x > 0.04) & (p.x < 0.46) & (p.y > 0.04) & (p.y < 0.46)
-    A, B, idx = laplacian_matrix(p, cell, cs, g, H, "quartic", inner)
+    A, B, idx = laplacian_matrix(p, pair_list(p.x, p.y, cell, cs, g, H, "quartic"), H, inner)
     return p, A, B, idx
 
 

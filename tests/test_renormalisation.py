@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 
 from sphsim.config import case_from_text
-from sphsim.neighbours import bin_particles
+from sphsim.neighbours import bin_particles, pair_list
 from sphsim.particles import FLUID
 from sphsim.scene import build_scene
-from sphsim.terms.renormalisation import make_gradient, make_renormalisation
+from sphsim.terms.renormalisation import gradient, renormalisation
 
 CASE = """
 domain: {length: 1.0, height: 0.8}
@@ -32,10 +32,11 @@ def test_linear_gradient_exact(kernel, jitter):
                                         g.nx, g.ny)
     p.reorder(perm)
     L = np.empty((p.n, 2, 2))
-    make_renormalisation(kernel)(p.x, p.y, p.m, p.rho, p.kind, cell, cs, g.nx, case.h, L)
+    pr = pair_list(p.x, p.y, cell, cs, g, case.h, kernel)
+    renormalisation(p.x, p.y, p.m, p.rho, p.kind, pr.start, pr.j, pr.f, L)
     f = 3.0 + 2.0 * p.x - 5.0 * p.y
     gx = np.empty(p.n); gy = np.empty(p.n)
-    make_gradient(kernel)(p.x, p.y, p.m, p.rho, p.kind, f, L, cell, cs, g.nx, case.h, gx, gy)
+    gradient(p.x, p.y, p.m, p.rho, p.kind, f, L, pr.start, pr.j, pr.f, gx, gy)
     fl = p.kind == FLUID
     # every fluid particle: bulk, next to the walls (which take part as neighbours) and the
     # free surface row

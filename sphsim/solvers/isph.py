@@ -55,13 +55,14 @@ import numpy as np
 
 from ..damping import apply_layers
 from ..health import Diagnosis
+from ..neighbours import pair_list
 from ..particles import BOUNDARY, FLUID, LOST
 from ..terms.boundary_force import make_boundary_forces_renormalised
 from ..terms.collision import collision_control
 from ..terms.free_surface import dry_walls, make_free_surface, near_surface
 from ..terms.prediction import make_predict
 from ..terms.reflection import reflect_out_of_solids
-from ..terms.renormalisation import make_divergence, make_gradient
+from ..terms.renormalisation import divergence, gradient
 from ..terms.shifting import make_shifting
 from ..terms.wall_adami2012 import make_wall_pressure
 from .ppe import (DIRICHLET, IGNORED, UNKNOWN_FLUID, UNKNOWN_WALL, PressureSolver, SolveFailed,
@@ -123,10 +124,8 @@ class ISPH:
         self.visc = visc.model
         self.alpha = visc.alpha if visc.model == "artificial" else 0.0
         self.nu = visc.nu if visc.model == "laminar" else 0.0
-        self.predict = make_predict(so.kernel, visc.model)
+        self.predict = make_predict(visc.model)
         self.free_surface = make_free_surface(so.kernel)
-        self.divergence = make_divergence(so.kernel)
-        self.gradient = make_gradient(so.kernel)
         self.shift = make_shifting(so.kernel) if self.opts.shifting.enabled else None
         self.forces = bool(case.probes.boundary_forces)
         self.force_loop = make_boundary_forces_renormalised(so.kernel, visc.model) if self.forces else None
@@ -205,14 +204,16 @@ class ISPH:
         cell, cs = self.cell, self.cell_start
         x, y, u, v, m, rho, kind = parts.x, parts.y, parts.u, parts.v, parts.m, parts.rho, parts.kind
         t0 = time.perf_counter()
+        pr = pair_list(x, y, cell, cs, self.grid, h, self.kernel)
+        t0 = self._tick("neighbours", t0)
 
         arc = np.zeros(n, np.int8)
         div_r = np.zeros(n)
         ksum = np.zeros(n)
         gcx = np.zeros(n)
         gcy = np.zeros(n)
-        self.free_surface(x, y, m, rho, kind, cell, cs, nx, h, o.arc_radius * self.dx, arc,
-                          div_r, ksum, gcx, gcy)
+        self.free_surface(x, y, m, rho, kind, *pr, h, o.arc_radius * self.dx, arc, div_r, ksum,
+                          gcx, gcy)
         fluid = kind == FLUID
         if o.free_surface == "arc":
             surface = fluid & (arc == 1)
@@ -226,18 +227,18 @@ class ISPH:
         near = np.zeros(n, np.int8)
         self.n_surface = int(surface.sum())
         if self.shift is None:
-            near_surface(x, y, kind, surf8, cell, cs, nx, h, near)
+            near_surface(x, y, kind, surf8, pr.start, pr.j, near)
         t0 = self._tick("free_surface", t0)
 
         if self.shift is not None:
             sx, sy, du, dv = (np.empty(n) for _ in range(4))
-            self.shift(x, y, u, v, m, rho, kind, surf8, cell, cs, nx, h, self.dx,
-                       o.shifting.coefficient, o.shifting.max_fraction * self.dx, sx, sy, du, dv,
-                       near)
+            self.shift(x, y, u, v, m, rho, kind, surf8, *pr, h, self.dx, o.shifting.coefficient,
+                       o.shifting.max_fraction * self.dx, sx, sy, du, dv, near)
             x += sx
             y += sy
             u += du
             v += dv
+            pr = pair_list(x, y, cell, cs, self.grid, h, self.kernel)  # at the shifted positions
             t0 = self._tick("shifting", t0)
 
         walls = kind == BOUNDARY
@@ -252,7 +253,7 @@ class ISPH:
         us = np.empty(n)
         vs = np.empty(n)
         reach = np.empty(n, np.int8)
-        self.predict(x, y, u, v, rho, m, kind, pn, cell, cs, nx, h, self.c0, self.alpha,
+        self.predict(x, y, u, v, rho, m, kind, pn, pr.start, pr.j, pr.f, h, self.c0, self.alpha,
                      self.nu, self.gx, self.gy, dt, us, vs, L, gpx, gpy, reach)
         code = np.full(n, IGNORED, np.int8)
         code[fluid] = UNKNOWN_FLUID
@@ -260,7 +261,7 @@ class ISPH:
         code[walls & (reach == 1)] = UNKNOWN_WALL
         if o.dry_walls and self.g > 0:
             dry = np.zeros(n, np.int8)
-            dry_walls(x, y, kind, surf8, cell, cs, nx, h, -self.gx / self.g, -self.gy / self.g,
+            dry_walls(x, y, kind, surf8, pr.start, pr.j, -self.gx / self.g, -self.gy / self.g,
                       0.5 * self.dx, dry)
             code[dry == 1] = DIRICHLET
             pn[dry == 1] = 0.0
@@ -268,7 +269,7 @@ class ISPH:
         gpx[walls] = self.rho0 * (self.gx - parts.bax[walls])
         gpy[walls] = self.rho0 * (self.gy - parts.bay[walls])
         div = np.empty(n)
-        self.divergence(x, y, m, rho, kind, us, vs, L, cell, cs, nx, h, div)
+        divergence(x, y, m, rho, kind, us, vs, L, pr.start, pr.j, pr.f, div)
         t0 = self._tick("predict", t0)
 
         ids = parts.id
@@ -281,7 +282,7 @@ class ISPH:
                 self.ksum0 = float(np.median(ksum[deep])) if deep.any() else 1.0
             src[deep] += o.density_invariant * (ksum[deep] / self.ksum0 - 1.0) / dt**2
         b[ids[inner]] = src[inner]
-        A = system_matrix(parts, code, cell, cs, self.grid, h, self.kernel, gpx, gpy, pn, b)
+        A = system_matrix(parts, code, pr, h, gpx, gpy, pn, b)
         t0 = self._tick("assembly", t0)
 
         setup0 = self.pressure.stats["setup_time"]
@@ -302,7 +303,7 @@ class ISPH:
         self.timers["solve"] += self.pressure.stats["solve_time"] - solve0
         t0 = time.perf_counter()
 
-        self.gradient(x, y, m, rho, kind, pn, L, cell, cs, nx, h, gpx, gpy)
+        gradient(x, y, m, rho, kind, pn, L, pr.start, pr.j, pr.f, gpx, gpy)
         un = us - dt * gpx / rho
         vn = vs - dt * gpy / rho
         parts.ax[fluid] = (un[fluid] - u[fluid]) / dt  # for the time step: collisions apart
@@ -310,8 +311,8 @@ class ISPH:
         if o.collision.enabled:
             du = np.empty(n)
             dv = np.empty(n)
-            collision_control(x, y, np.where(fluid, un, u), np.where(fluid, vn, v), kind, cell,
-                              cs, nx, o.collision.distance * self.dx, du, dv)
+            collision_control(x, y, np.where(fluid, un, u), np.where(fluid, vn, v), kind,
+                              pr.start, pr.j, o.collision.distance * self.dx, du, dv)
             un += du
             vn += dv
         if self.forces:

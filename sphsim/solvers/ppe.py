@@ -11,13 +11,10 @@ the right-hand side (their value times A_ij), not written as identity rows.
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 import numba as nb
 import numpy as np
 import scipy.sparse as sp
 
-from ..kernels import kernel_dwdr, kernel_id
 from ..particles import BOUNDARY, FLUID
 
 UNKNOWN_FLUID, UNKNOWN_WALL, DIRICHLET, IGNORED = 0, 1, -1, -2
@@ -31,71 +28,54 @@ def laplacian_coef(m_j, rho_i, rho_j, F, r2, eta2):
 
 
 @nb.njit(cache=True)
-def _laplacian_row(K, i, x, y, m, rho, unknown, cell, cell_start, nx, h, cols, vals, fill):
-    h2 = 4.0 * h * h
-    eta2 = 0.01 * h * h
+def _laplacian_row(i, x, y, m, rho, start, jj, pf, eta2, cols, vals, fill):
     diag = 0.0
     k = fill
-    ci = cell[i]
-    for dyc in range(-1, 2):
-        row = ci + dyc * nx
-        for j in range(cell_start[row - 1], cell_start[row + 2]):
-            if j == i:
-                continue
-            dx = x[i] - x[j]
-            dy = y[i] - y[j]
-            r2 = dx * dx + dy * dy
-            if r2 >= h2:
-                continue
-            r = r2 ** 0.5
-            a = laplacian_coef(m[j], rho[i], rho[j], kernel_dwdr(r, h, K) / r, r2, eta2)
-            diag -= a
-            if cols is not None:
-                cols[k] = j
-                vals[k] = a
-            k += 1
+    for q in range(start[i], start[i + 1]):
+        j = jj[q]
+        dx = x[i] - x[j]
+        dy = y[i] - y[j]
+        a = laplacian_coef(m[j], rho[i], rho[j], pf[q], dx * dx + dy * dy, eta2)
+        diag -= a
+        cols[k] = j
+        vals[k] = a
+        k += 1
     return diag, k
 
 
-@lru_cache(maxsize=None)
-def make_laplacian(kernel: str):
-    K = kernel_id(kernel)
-
-    @nb.njit(cache=True, parallel=True)
-    def assemble(x, y, m, rho, unknown, cell, cell_start, nx, h):
-        """CSR of A over all particles with unknown[i] (index map: their rank); entries to
-        known particles are returned apart (rows, cols into all particles, values) so the
-        caller moves them to the right-hand side."""
-        n = x.size
-        count = np.zeros(n + 1, np.int64)
-        for i in nb.prange(n):
-            if unknown[i] >= 0:
-                _, k = _laplacian_row(K, i, x, y, m, rho, unknown, cell, cell_start, nx, h,
-                                      None, None, 0)
-                count[i + 1] = k + 1  # + diagonal
-        start = np.cumsum(count)
-        cols_all = np.empty(start[-1], np.int64)
-        vals_all = np.empty(start[-1])
-        for i in nb.prange(n):
-            if unknown[i] >= 0:
-                diag, k = _laplacian_row(K, i, x, y, m, rho, unknown, cell, cell_start, nx, h,
-                                         cols_all, vals_all, start[i])
-                cols_all[k] = i
-                vals_all[k] = diag
-        return start, cols_all, vals_all
-
-    return assemble
+@nb.njit(cache=True, parallel=True)
+def _assemble_laplacian(x, y, m, rho, unknown, start, jj, pf, h):
+    """CSR of A over all particles with unknown[i] (index map: their rank); entries to
+    known particles are returned apart (rows, cols into all particles, values) so the
+    caller moves them to the right-hand side."""
+    n = m.size
+    eta2 = 0.01 * h * h
+    count = np.zeros(n + 1, np.int64)
+    for i in nb.prange(n):
+        if unknown[i] >= 0:
+            count[i + 1] = start[i + 1] - start[i] + 1  # + diagonal
+    row0 = np.cumsum(count)
+    cols_all = np.empty(row0[-1], np.int64)
+    vals_all = np.empty(row0[-1])
+    for i in nb.prange(n):
+        if unknown[i] >= 0:
+            diag, k = _laplacian_row(i, x, y, m, rho, start, jj, pf, eta2, cols_all, vals_all,
+                                     row0[i])
+            cols_all[k] = i
+            vals_all[k] = diag
+    return row0, cols_all, vals_all
 
 
-def laplacian_matrix(parts, cell, cell_start, grid, h, kernel, unknown_mask):
+def laplacian_matrix(parts, pairs, h, unknown_mask):
     """(A, B, idx): A the SPD matrix over the unknown particles (indices idx into the particle
-    arrays), B the coupling to every particle, so A p_u = b - B p for given known values p."""
+    arrays), B the coupling to every particle, so A p_u = b - B p for given known values p;
+    `pairs` from neighbours.pair_list."""
     n = parts.n
     idx = np.flatnonzero(unknown_mask)
     rank = np.full(n, -1, np.int64)
     rank[idx] = np.arange(idx.size)
-    start, cols, vals = make_laplacian(kernel)(parts.x, parts.y, parts.m, parts.rho, rank, cell,
-                                               cell_start, grid.nx, h)
+    start, cols, vals = _assemble_laplacian(parts.x, parts.y, parts.m, parts.rho, rank,
+                                            pairs.start, pairs.j, pairs.f, h)
     rows = np.repeat(np.arange(n), np.diff(start))
     r_unknown = rank[rows]
     c_unknown = rank[cols]
@@ -107,59 +87,32 @@ def laplacian_matrix(parts, cell, cell_start, grid, h, kernel, unknown_mask):
 
 
 @nb.njit(cache=True)
-def _system_row(K, i, x, y, m, rho, code, order, cell, cell_start, nx, h, gx, gy, pd, cols, vals,
-         fill):
-    h2 = 4.0 * h * h
-    eta2 = 0.01 * h * h
+def _system_row(i, x, y, m, rho, code, order, start, jj, pf, eta2, gx, gy, pd, cols, vals,
+                fill):
     diag = 0.0
     rhs = 0.0
     k = fill
-    ci = cell[i]
-    for dyc in range(-1, 2):
-        row = ci + dyc * nx
-        for j in range(cell_start[row - 1], cell_start[row + 2]):
-            if j == i or code[j] == IGNORED:
-                continue
-            dx = x[i] - x[j]
-            dy = y[i] - y[j]
-            r2 = dx * dx + dy * dy
-            if r2 >= h2:
-                continue
-            r = r2 ** 0.5
-            a = laplacian_coef(m[j], rho[i], rho[j], kernel_dwdr(r, h, K) / r, r2, eta2)
-            diag -= a
-            rhs -= a * (gx[i] * dx + gy[i] * dy)
-            if code[j] == DIRICHLET:
-                rhs -= a * pd[j]
-            elif code[j] >= 0:
-                if cols is not None:
-                    cols[k] = order[j]
-                    vals[k] = a
-                k += 1
+    for q in range(start[i], start[i + 1]):
+        j = jj[q]
+        if code[j] == IGNORED:
+            continue
+        dx = x[i] - x[j]
+        dy = y[i] - y[j]
+        r2 = dx * dx + dy * dy
+        a = laplacian_coef(m[j], rho[i], rho[j], pf[q], r2, eta2)
+        diag -= a
+        rhs -= a * (gx[i] * dx + gy[i] * dy)
+        if code[j] == DIRICHLET:
+            rhs -= a * pd[j]
+        elif code[j] >= 0:
+            cols[k] = order[j]
+            vals[k] = a
+            k += 1
     return diag, rhs, k
 
 
-@nb.njit(cache=True)
-def _system_count(i, x, y, code, cell, cell_start, nx, h):
-    """Number of off-diagonal entries of row i in `make_system`: the unknown neighbours within
-    2h, found by distance alone (the first pass only sizes the rows)."""
-    h2 = 4.0 * h * h
-    k = 0
-    ci = cell[i]
-    for dyc in range(-1, 2):
-        row = ci + dyc * nx
-        for j in range(cell_start[row - 1], cell_start[row + 2]):
-            if j == i or code[j] < 0:
-                continue
-            dx = x[i] - x[j]
-            dy = y[i] - y[j]
-            if dx * dx + dy * dy < h2:
-                k += 1
-    return k
-
-
-@lru_cache(maxsize=None)
-def make_system(kernel: str):
+@nb.njit(cache=True, parallel=True)
+def assemble_system(x, y, m, rho, code, order, start, jj, pf, h, gx, gy, pd, rhs):
     """Assembly of the ISPH pressure system over all particles, rows and columns numbered by
     `order` (the particle id, so the numbering does not change when the arrays are re-sorted
     and an AMG hierarchy stays valid from one step to the next).
@@ -183,79 +136,65 @@ def make_system(kernel: str):
     them a discrete Neumann condition p_w - p_j = rho (g - a_w) . x_wj: the wall pressure
     continues the fluid's with the hydrostatic and inertial gradient, as Adami et al. (2012)
     extrapolate it in WCSPH."""
-    K = kernel_id(kernel)
-
-    @nb.njit(cache=True, parallel=True)
-    def assemble(x, y, m, rho, code, order, cell, cell_start, nx, h, gx, gy, pd, rhs):
-        """CSR arrays (indptr, indices, data) with sorted columns; the consistency and
-        Dirichlet terms of each row are added to rhs (indexed by order)."""
-        n = x.size
-        count = np.zeros(n + 1, np.int64)
-        for i in nb.prange(n):
-            k = 1
-            if code[i] >= 0:
-                k += _system_count(i, x, y, code, cell, cell_start, nx, h)
-            count[order[i] + 1] = k
-        indptr = np.cumsum(count)
-        cols = np.empty(indptr[-1], np.int64)
-        vals = np.empty(indptr[-1])
-        for i in nb.prange(n):
-            r = order[i]
-            s = indptr[r]
-            if code[i] >= 0:
-                diag, b, k = _system_row(K, i, x, y, m, rho, code, order, cell, cell_start, nx,
-                                         h, gx, gy, pd, cols, vals, s)
-                rhs[r] += b
-            else:
-                diag, k = 1.0, s
-            cols[k] = r
-            vals[k] = diag
-            for a in range(s + 1, k + 1):  # insertion sort of the row by column
-                c = cols[a]
-                v = vals[a]
-                b2 = a - 1
-                while b2 >= s and cols[b2] > c:
-                    cols[b2 + 1] = cols[b2]
-                    vals[b2 + 1] = vals[b2]
-                    b2 -= 1
-                cols[b2 + 1] = c
-                vals[b2 + 1] = v
-        return indptr, cols, vals
-
-    return assemble
+    n = x.size
+    eta2 = 0.01 * h * h
+    count = np.zeros(n + 1, np.int64)
+    for i in nb.prange(n):
+        k = 1
+        if code[i] >= 0:
+            for q in range(start[i], start[i + 1]):
+                if code[jj[q]] >= 0:
+                    k += 1
+        count[order[i] + 1] = k
+    indptr = np.cumsum(count)
+    cols = np.empty(indptr[-1], np.int64)
+    vals = np.empty(indptr[-1])
+    for i in nb.prange(n):
+        r = order[i]
+        s = indptr[r]
+        if code[i] >= 0:
+            diag, b, k = _system_row(i, x, y, m, rho, code, order, start, jj, pf, eta2, gx, gy,
+                                     pd, cols, vals, s)
+            rhs[r] += b
+        else:
+            diag, k = 1.0, s
+        cols[k] = r
+        vals[k] = diag
+        for a in range(s + 1, k + 1):  # insertion sort of the row by column
+            c = cols[a]
+            v = vals[a]
+            b2 = a - 1
+            while b2 >= s and cols[b2] > c:
+                cols[b2 + 1] = cols[b2]
+                vals[b2 + 1] = vals[b2]
+                b2 -= 1
+            cols[b2 + 1] = c
+            vals[b2 + 1] = v
+    return indptr, cols, vals
 
 
-def system_matrix(parts, code, cell, cell_start, grid, h, kernel, gx, gy, pd, rhs):
-    """The ISPH pressure matrix (scipy CSR, rows by particle id); see `make_system`."""
+def system_matrix(parts, code, pairs, h, gx, gy, pd, rhs):
+    """The ISPH pressure matrix (scipy CSR, rows by particle id) over the pairs of
+    neighbours.pair_list; see `assemble_system`."""
     n = parts.n
-    indptr, cols, vals = make_system(kernel)(parts.x, parts.y, parts.m, parts.rho, code,
-                                             parts.id, cell, cell_start, grid.nx, h, gx, gy,
-                                             pd, rhs)
+    indptr, cols, vals = assemble_system(parts.x, parts.y, parts.m, parts.rho, code, parts.id,
+                                         pairs.start, pairs.j, pairs.f, h, gx, gy, pd, rhs)
     A = sp.csr_matrix((vals, cols, indptr), shape=(n, n))
     A.has_sorted_indices = True
     return A
 
 
 @nb.njit(cache=True, parallel=True)
-def wall_reach(x, y, kind, cell, cell_start, nx, h, out):
-    """out[i] = 1 for boundary particles with a fluid particle within 2h: the walls that take
-    part in the pressure solve."""
-    h2 = 4.0 * h * h
-    for i in nb.prange(x.size):
+def wall_reach(kind, start, jj, out):
+    """out[i] = 1 for boundary particles with a fluid particle within 2h (the pairs (start, jj)
+    of neighbours.pair_list): the walls that take part in the pressure solve."""
+    for i in nb.prange(kind.size):
         out[i] = 0
         if kind[i] != BOUNDARY:
             continue
-        ci = cell[i]
-        for dyc in range(-1, 2):
-            row = ci + dyc * nx
-            for j in range(cell_start[row - 1], cell_start[row + 2]):
-                if kind[j] == FLUID:
-                    dx = x[i] - x[j]
-                    dy = y[i] - y[j]
-                    if dx * dx + dy * dy < h2:
-                        out[i] = 1
-                        break
-            if out[i] == 1:
+        for q in range(start[i], start[i + 1]):
+            if kind[jj[q]] == FLUID:
+                out[i] = 1
                 break
 
 

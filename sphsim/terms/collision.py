@@ -10,32 +10,31 @@ from ..particles import BOUNDARY, FLUID
 
 
 @nb.njit(cache=True, parallel=True)
-def collision_control(x, y, u, v, kind, cell, cell_start, nx, dist, du, dv):
-    """Velocity changes (du, dv) of the fluid particles; returns nothing, changes nothing else."""
+def collision_control(x, y, u, v, kind, start, jj, dist, du, dv):
+    """Velocity changes (du, dv) of the fluid particles, over the pairs (start, jj) of
+    neighbours.pair_list (dist < 2h); returns nothing, changes nothing else."""
     d2 = dist * dist
     for i in nb.prange(x.size):
         du[i] = 0.0
         dv[i] = 0.0
         if kind[i] != FLUID:
             continue
-        ci = cell[i]
         a = 0.0
         b = 0.0
-        for dyc in range(-1, 2):
-            row = ci + dyc * nx
-            for j in range(cell_start[row - 1], cell_start[row + 2]):
-                if j == i or (kind[j] != FLUID and kind[j] != BOUNDARY):
-                    continue
-                dx = x[i] - x[j]
-                dy = y[i] - y[j]
-                r2 = dx * dx + dy * dy
-                if r2 >= d2 or r2 == 0.0:
-                    continue
-                vr = (u[i] - u[j]) * dx + (v[i] - v[j]) * dy
-                if vr >= 0.0:
-                    continue
-                f = (0.5 if kind[j] == FLUID else 1.0) * vr / r2
-                a -= f * dx
-                b -= f * dy
+        for k in range(start[i], start[i + 1]):
+            j = jj[k]
+            if kind[j] != FLUID and kind[j] != BOUNDARY:
+                continue
+            dx = x[i] - x[j]
+            dy = y[i] - y[j]
+            r2 = dx * dx + dy * dy
+            if r2 >= d2 or r2 == 0.0:
+                continue
+            vr = (u[i] - u[j]) * dx + (v[i] - v[j]) * dy
+            if vr >= 0.0:
+                continue
+            f = (0.5 if kind[j] == FLUID else 1.0) * vr / r2
+            a -= f * dx
+            b -= f * dy
         du[i] = a
         dv[i] = b

@@ -27,8 +27,9 @@ from functools import lru_cache
 import numba as nb
 import numpy as np
 
-from ..kernels import kernel_dwdr, kernel_id, kernel_w
-from ..particles import BOUNDARY, FLUID, LOST
+from ..kernels import kernel_id, kernel_w
+from ..neighbours import pair_list
+from ..particles import BOUNDARY, FLUID
 
 MAX_ARCS = 256
 
@@ -119,30 +120,26 @@ def _fast_acos(t):
 
 
 @nb.njit(cache=True)
-def _exact_arc_test(i, x, y, kind, cell, cell_start, nx, h2, reach2, radius):
+def _exact_arc_test(i, x, y, start, jj, reach2, radius):
     """1 when the arcs of i's neighbours leave part of its circle uncovered (free surface)."""
     starts = np.empty(MAX_ARCS)
     ends = np.empty(MAX_ARCS)
     na = 0
-    ci = cell[i]
-    for dyc in range(-1, 2):
-        row = ci + dyc * nx
-        for j in range(cell_start[row - 1], cell_start[row + 2]):
-            if j == i or kind[j] == LOST:
-                continue
-            dx = x[i] - x[j]
-            dy = y[i] - y[j]
-            r2 = dx * dx + dy * dy
-            if r2 >= h2 or r2 >= reach2 or na >= MAX_ARCS:
-                continue
-            r = r2 ** 0.5
-            if r == 0.0:
-                return 0
-            theta = math.atan2(-dy, -dx)
-            half = math.acos(r / (2.0 * radius))
-            starts[na] = theta - half
-            ends[na] = theta + half
-            na += 1
+    for k in range(start[i], start[i + 1]):
+        j = jj[k]
+        dx = x[i] - x[j]
+        dy = y[i] - y[j]
+        r2 = dx * dx + dy * dy
+        if r2 >= reach2 or na >= MAX_ARCS:
+            continue
+        r = r2 ** 0.5
+        if r == 0.0:
+            return 0
+        theta = math.atan2(-dy, -dx)
+        half = math.acos(r / (2.0 * radius))
+        starts[na] = theta - half
+        ends[na] = theta + half
+        na += 1
     return 0 if _arcs_cover(starts, ends, na, 1e-9) else 1
 
 
@@ -151,13 +148,14 @@ def make_free_surface(kernel: str):
     K = kernel_id(kernel)
 
     @nb.njit(cache=True, parallel=True)
-    def free_surface(x, y, m, rho, kind, cell, cell_start, nx, h, radius, arc, div, ksum, gcx,
+    def free_surface(x, y, m, rho, kind, start, jj, pw, pf, h, radius, arc, div, ksum, gcx,
                      gcy):
-        """Per fluid particle: arc[i] (1 on the surface), div[i] (div r), ksum[i] (sum V W)
-        and its gradient (gcx[i], gcy[i]), which points into the fluid at the surface."""
+        """Per fluid particle, over the pairs (start, jj, pw, pf) of neighbours.pair_list:
+        arc[i] (1 on the surface), div[i] (div r), ksum[i] (sum V W) and its gradient
+        (gcx[i], gcy[i]), which points into the fluid at the surface."""
         n = x.size
-        h2 = 4.0 * h * h
-        reach2 = min(4.0 * radius * radius, h2)
+        reach2 = min(4.0 * radius * radius, 4.0 * h * h)
+        w_self = kernel_w(0.0, h, K)
         for i in nb.prange(n):
             arc[i] = 0
             div[i] = 0.0
@@ -170,37 +168,28 @@ def make_free_surface(kernel: str):
             dv = 0.0
             gx = 0.0
             gy = 0.0
-            ks = m[i] / rho[i] * kernel_w(0.0, h, K)
-            ci = cell[i]
-            for dyc in range(-1, 2):
-                row = ci + dyc * nx
-                for j in range(cell_start[row - 1], cell_start[row + 2]):
-                    if j == i or kind[j] == LOST:
-                        continue
-                    dx = x[i] - x[j]
-                    dy = y[i] - y[j]
-                    r2 = dx * dx + dy * dy
-                    if r2 >= h2:
-                        continue
-                    r = r2 ** 0.5
-                    vol = m[j] / rho[j]
-                    if r > 0.0:
-                        dw = kernel_dwdr(r, h, K)
-                        dv -= vol * r * dw
-                        gx += vol * dw * dx / r
-                        gy += vol * dw * dy / r
-                    ks += vol * kernel_w(r, h, K)
-                    if r2 < reach2:
-                        if r == 0.0:
-                            mask = FULL_MASK
-                        else:
-                            theta = _fast_atan2(-dy, -dx)
-                            half = _fast_acos(r / (2.0 * radius)) - ARC_MARGIN
-                            if half > 0.0:
-                                mask |= _bins_inside(theta - half, theta + half)
+            ks = m[i] / rho[i] * w_self
+            for k in range(start[i], start[i + 1]):
+                j = jj[k]
+                dx = x[i] - x[j]
+                dy = y[i] - y[j]
+                r2 = dx * dx + dy * dy
+                vol = m[j] / rho[j]
+                F = pf[k]
+                dv -= vol * r2 * F
+                gx += vol * F * dx
+                gy += vol * F * dy
+                ks += vol * pw[k]
+                if r2 < reach2:
+                    if r2 == 0.0:
+                        mask = FULL_MASK
+                    else:
+                        theta = _fast_atan2(-dy, -dx)
+                        half = _fast_acos(r2 ** 0.5 / (2.0 * radius)) - ARC_MARGIN
+                        if half > 0.0:
+                            mask |= _bins_inside(theta - half, theta + half)
             if mask != FULL_MASK:
-                arc[i] = _exact_arc_test(i, x, y, kind, cell, cell_start, nx, h2, reach2,
-                                         radius)
+                arc[i] = _exact_arc_test(i, x, y, start, jj, reach2, radius)
             div[i] = dv
             ksum[i] = ks
             gcx[i] = gx
@@ -217,17 +206,18 @@ def detect(parts, cell, cell_start, grid, h, kernel, radius, div_threshold=1.5,
     arc = np.zeros(n, np.int8)
     div = np.zeros(n)
     ksum = np.zeros(n)
-    make_free_surface(kernel)(parts.x, parts.y, parts.m, parts.rho, parts.kind, cell, cell_start,
-                              grid.nx, h, radius, arc, div, ksum, np.zeros(n), np.zeros(n))
+    pr = pair_list(parts.x, parts.y, cell, cell_start, grid, h, kernel)
+    make_free_surface(kernel)(parts.x, parts.y, parts.m, parts.rho, parts.kind, *pr, h, radius,
+                              arc, div, ksum, np.zeros(n), np.zeros(n))
     fluid = parts.kind == FLUID
     return {"arc": fluid & (arc == 1), "divergence": fluid & (div < div_threshold),
             "density": fluid & (ksum < sum_threshold)}
 
 
 @nb.njit(cache=True, parallel=True)
-def near_surface(x, y, kind, surface, cell, cell_start, nx, h, out):
-    """out[i] = 1 for fluid particles within 2h of a free-surface particle (or on it)."""
-    h2 = 4.0 * h * h
+def near_surface(x, y, kind, surface, start, jj, out):
+    """out[i] = 1 for fluid particles within 2h of a free-surface particle (or on it), over
+    the pairs (start, jj) of neighbours.pair_list."""
     for i in nb.prange(x.size):
         out[i] = 0
         if kind[i] != FLUID:
@@ -235,34 +225,23 @@ def near_surface(x, y, kind, surface, cell, cell_start, nx, h, out):
         if surface[i]:
             out[i] = 1
             continue
-        ci = cell[i]
-        found = False
-        for dyc in range(-1, 2):
-            row = ci + dyc * nx
-            for j in range(cell_start[row - 1], cell_start[row + 2]):
-                if surface[j]:
-                    dx = x[i] - x[j]
-                    dy = y[i] - y[j]
-                    if dx * dx + dy * dy < h2:
-                        found = True
-                        break
-            if found:
+        for k in range(start[i], start[i + 1]):
+            if surface[jj[k]]:
+                out[i] = 1
                 break
-        if found:
-            out[i] = 1
 
 
 @nb.njit(cache=True, parallel=True)
-def dry_walls(x, y, kind, surface, cell, cell_start, nx, h, ux, uy, margin, out):
+def dry_walls(x, y, kind, surface, start, jj, ux, uy, margin, out):
     """out[i] = 1 for boundary particles above the water line: touching a free-surface
     particle and higher (along the unit vector (ux, uy) against gravity) than every fluid
-    particle within 2h by more than `margin`. The pressure that the wall model extends into
+    particle within 2h (the pairs (start, jj) of neighbours.pair_list) by more than `margin`.
+    The pressure that the wall model extends into
     such a particle from the fluid below is rho g (y_f - y_w) < 0: a suction that holds the
     contact line to the wall and pulls on the body; air is there, so it takes p = 0. A
     downward-facing wall (a body's bottom) has fluid only below it but no free surface
     within 2h, and a wall beside the water line is level with the surface particle it
     touches: both stay wet."""
-    h2 = 4.0 * h * h
     for i in nb.prange(x.size):
         out[i] = 0
         if kind[i] != BOUNDARY:
@@ -270,20 +249,14 @@ def dry_walls(x, y, kind, surface, cell, cell_start, nx, h, ux, uy, margin, out)
         hi = x[i] * ux + y[i] * uy
         top = -1e300
         wet_surface = False
-        ci = cell[i]
-        for dyc in range(-1, 2):
-            row = ci + dyc * nx
-            for j in range(cell_start[row - 1], cell_start[row + 2]):
-                if kind[j] != FLUID:
-                    continue
-                dx = x[i] - x[j]
-                dy = y[i] - y[j]
-                if dx * dx + dy * dy >= h2:
-                    continue
-                hj = x[j] * ux + y[j] * uy
-                if hj > top:
-                    top = hj
-                if surface[j]:
-                    wet_surface = True
+        for k in range(start[i], start[i + 1]):
+            j = jj[k]
+            if kind[j] != FLUID:
+                continue
+            hj = x[j] * ux + y[j] * uy
+            if hj > top:
+                top = hj
+            if surface[j]:
+                wet_surface = True
         if wet_surface and hi > top + margin:
             out[i] = 1

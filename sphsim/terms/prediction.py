@@ -9,7 +9,6 @@ from functools import lru_cache
 
 import numba as nb
 
-from ..kernels import kernel_dwdr, kernel_id
 from ..particles import BOUNDARY, FLUID, LOST
 from .boundary_force import VISC_CODES
 from .renormalisation import invert_moment
@@ -17,21 +16,19 @@ from .viscosity import viscosity_monaghan1992, viscosity_morris1997
 
 
 @lru_cache(maxsize=None)
-def make_predict(kernel: str, viscosity: str):
-    """One pass over the neighbours that gives, for every particle that is not LOST, the
+def make_predict(viscosity: str):
+    """One pass over the pairs of neighbours.pair_list that gives, for every particle that is not LOST, the
     renormalisation matrix L_i (terms/renormalisation.py), and for the fluid the renormalised
     gradient of the pressure p of the last step and the predicted velocity; for the wall
     particles the predicted velocity and whether a fluid particle lies within 2h (`reach`, the
     walls that take part in the pressure solve). Each of these is a sum over the same pairs,
     so one pass costs about what one of them would alone."""
-    K = kernel_id(kernel)
     VISC = VISC_CODES[viscosity]
 
     @nb.njit(cache=True, parallel=True)
-    def predict(x, y, u, v, rho, m, kind, p, cell, cell_start, nx, h, c0, alpha, nu, gx, gy,
-                dt, us, vs, L, gpx, gpy, reach):
+    def predict(x, y, u, v, rho, m, kind, p, start, jj, pf, h, c0, alpha, nu, gx, gy, dt, us,
+                vs, L, gpx, gpy, reach):
         n = x.size
-        h2 = 4.0 * h * h
         eta2 = 0.01 * h * h
         for i in nb.prange(n):
             us[i] = 0.0
@@ -55,42 +52,35 @@ def make_predict(kernel: str, viscosity: str):
             sx = 0.0
             sy = 0.0
             touch = False
-            ci = cell[i]
-            for dyc in range(-1, 2):
-                row = ci + dyc * nx
-                for j in range(cell_start[row - 1], cell_start[row + 2]):
-                    if j == i or kind[j] == LOST:
-                        continue
-                    dx = x[i] - x[j]
-                    dy = y[i] - y[j]
+            for k in range(start[i], start[i + 1]):
+                j = jj[k]
+                dx = x[i] - x[j]
+                dy = y[i] - y[j]
+                F = pf[k]
+                Fv = F * m[j] / rho[j]
+                ma -= dx * dx * Fv
+                mb -= dx * dy * Fv
+                md -= dy * dy * Fv
+                if not fluid_i:
+                    if kind[j] == FLUID:
+                        touch = True
+                    continue
+                Fp = Fv * (p[j] - p[i])
+                sx += dx * Fp
+                sy += dy * Fp
+                if VISC != 0 and (kind[j] == FLUID or kind[j] == BOUNDARY):
+                    uij = u[i] - u[j]
+                    vij = v[i] - v[j]
                     r2 = dx * dx + dy * dy
-                    if r2 >= h2:
-                        continue
-                    r = r2 ** 0.5
-                    F = kernel_dwdr(r, h, K) / r
-                    Fv = F * m[j] / rho[j]
-                    ma -= dx * dx * Fv
-                    mb -= dx * dy * Fv
-                    md -= dy * dy * Fv
-                    if not fluid_i:
-                        if kind[j] == FLUID:
-                            touch = True
-                        continue
-                    Fp = Fv * (p[j] - p[i])
-                    sx += dx * Fp
-                    sy += dy * Fp
-                    if VISC != 0 and (kind[j] == FLUID or kind[j] == BOUNDARY):
-                        uij = u[i] - u[j]
-                        vij = v[i] - v[j]
-                        if VISC == 1:
-                            s = viscosity_monaghan1992(uij * dx + vij * dy, r2, eta2, h, alpha,
-                                                       c0, rho[i], rho[j], m[j])
-                            axi += s * dx * F
-                            ayi += s * dy * F
-                        else:
-                            q = viscosity_morris1997(r2 * F, r2, eta2, nu, rho[i], rho[j], m[j])
-                            axi += q * uij
-                            ayi += q * vij
+                    if VISC == 1:
+                        s = viscosity_monaghan1992(uij * dx + vij * dy, r2, eta2, h, alpha,
+                                                   c0, rho[i], rho[j], m[j])
+                        axi += s * dx * F
+                        ayi += s * dy * F
+                    else:
+                        q = viscosity_morris1997(r2 * F, r2, eta2, nu, rho[i], rho[j], m[j])
+                        axi += q * uij
+                        ayi += q * vij
             l00, l01, l10, l11 = invert_moment(ma, mb, mb, md)
             L[i, 0, 0] = l00
             L[i, 0, 1] = l01

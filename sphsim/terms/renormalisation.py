@@ -9,11 +9,8 @@ is the identity and the plain gradient is used.
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 import numba as nb
 
-from ..kernels import kernel_dwdr, kernel_id
 from ..particles import FLUID, LOST
 
 
@@ -27,112 +24,68 @@ def invert_moment(a, b, c, d):
     return 1.0, 0.0, 0.0, 1.0
 
 
-@lru_cache(maxsize=None)
-def make_renormalisation(kernel: str):
-    K = kernel_id(kernel)
-
-    @nb.njit(cache=True, parallel=True)
-    def renormalisation(x, y, m, rho, kind, cell, cell_start, nx, h, out):
-        """Fill out[i] (n x 2 x 2) with L_i for every particle that is not LOST."""
-        n = x.size
-        h2 = 4.0 * h * h
-        for i in nb.prange(n):
-            a = 0.0
-            b = 0.0
-            c = 0.0
-            d = 0.0
-            if kind[i] != LOST:
-                ci = cell[i]
-                for dyc in range(-1, 2):
-                    row = ci + dyc * nx
-                    for j in range(cell_start[row - 1], cell_start[row + 2]):
-                        dx = x[i] - x[j]
-                        dy = y[i] - y[j]
-                        r2 = dx * dx + dy * dy
-                        if r2 >= h2 or j == i:
-                            continue
-                        r = r2 ** 0.5
-                        F = kernel_dwdr(r, h, K) / r * m[j] / rho[j]
-                        # (x_j - x_i) (x) grad_i W = -(dx, dy) (x) (dx, dy) F
-                        a -= dx * dx * F
-                        b -= dx * dy * F
-                        c -= dy * dx * F
-                        d -= dy * dy * F
-            out[i, 0, 0], out[i, 0, 1], out[i, 1, 0], out[i, 1, 1] = invert_moment(a, b, c, d)
-
-    return renormalisation
+@nb.njit(cache=True, parallel=True)
+def renormalisation(x, y, m, rho, kind, start, jj, pf, out):
+    """Fill out[i] (n x 2 x 2) with L_i for every particle that is not LOST, over the pairs
+    (start, jj, pf) of neighbours.pair_list."""
+    for i in nb.prange(x.size):
+        a = 0.0
+        b = 0.0
+        c = 0.0
+        d = 0.0
+        if kind[i] != LOST:
+            for k in range(start[i], start[i + 1]):
+                j = jj[k]
+                dx = x[i] - x[j]
+                dy = y[i] - y[j]
+                F = pf[k] * m[j] / rho[j]
+                # (x_j - x_i) (x) grad_i W = -(dx, dy) (x) (dx, dy) F
+                a -= dx * dx * F
+                b -= dx * dy * F
+                c -= dy * dx * F
+                d -= dy * dy * F
+        out[i, 0, 0], out[i, 0, 1], out[i, 1, 0], out[i, 1, 1] = invert_moment(a, b, c, d)
 
 
-@lru_cache(maxsize=None)
-def make_gradient(kernel: str):
-    """Renormalised SPH gradient of a scalar field, sum_j V_j (f_j - f_i) L_i grad_i W_ij."""
-    K = kernel_id(kernel)
-
-    @nb.njit(cache=True, parallel=True)
-    def gradient(x, y, m, rho, kind, f, L, cell, cell_start, nx, h, gx, gy):
-        n = x.size
-        h2 = 4.0 * h * h
-        for i in nb.prange(n):
-            sx = 0.0
-            sy = 0.0
-            if kind[i] != LOST:
-                ci = cell[i]
-                for dyc in range(-1, 2):
-                    row = ci + dyc * nx
-                    for j in range(cell_start[row - 1], cell_start[row + 2]):
-                        dx = x[i] - x[j]
-                        dy = y[i] - y[j]
-                        r2 = dx * dx + dy * dy
-                        if r2 >= h2 or j == i:
-                            continue
-                        r = r2 ** 0.5
-                        F = kernel_dwdr(r, h, K) / r * m[j] / rho[j] * (f[j] - f[i])
-                        sx += dx * F
-                        sy += dy * F
-            gx[i] = L[i, 0, 0] * sx + L[i, 0, 1] * sy
-            gy[i] = L[i, 1, 0] * sx + L[i, 1, 1] * sy
-
-    return gradient
+@nb.njit(cache=True, parallel=True)
+def gradient(x, y, m, rho, kind, f, L, start, jj, pf, gx, gy):
+    """Renormalised SPH gradient of a scalar field, sum_j V_j (f_j - f_i) L_i grad_i W_ij, over
+    the pairs (start, jj, pf) of neighbours.pair_list."""
+    for i in nb.prange(x.size):
+        sx = 0.0
+        sy = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = jj[k]
+            F = pf[k] * m[j] / rho[j] * (f[j] - f[i])
+            sx += (x[i] - x[j]) * F
+            sy += (y[i] - y[j]) * F
+        gx[i] = L[i, 0, 0] * sx + L[i, 0, 1] * sy
+        gy[i] = L[i, 1, 0] * sx + L[i, 1, 1] * sy
 
 
-@lru_cache(maxsize=None)
-def make_divergence(kernel: str):
+@nb.njit(cache=True, parallel=True)
+def divergence(x, y, m, rho, kind, fu, fv, L, start, jj, pf, out):
     """Renormalised SPH divergence of a vector field, sum_j V_j (u_j - u_i) . L_i grad_i W_ij,
-    for the fluid particles (others get 0); exact for linear fields like `make_gradient`."""
-    K = kernel_id(kernel)
-
-    @nb.njit(cache=True, parallel=True)
-    def divergence(x, y, m, rho, kind, fu, fv, L, cell, cell_start, nx, h, out):
-        n = x.size
-        h2 = 4.0 * h * h
-        for i in nb.prange(n):
-            out[i] = 0.0
-            if kind[i] != FLUID:
-                continue
-            s00 = 0.0
-            s01 = 0.0
-            s10 = 0.0
-            s11 = 0.0
-            ci = cell[i]
-            for dyc in range(-1, 2):
-                row = ci + dyc * nx
-                for j in range(cell_start[row - 1], cell_start[row + 2]):
-                    if kind[j] == LOST or j == i:
-                        continue
-                    dx = x[i] - x[j]
-                    dy = y[i] - y[j]
-                    r2 = dx * dx + dy * dy
-                    if r2 >= h2:
-                        continue
-                    r = r2 ** 0.5
-                    F = kernel_dwdr(r, h, K) / r * m[j] / rho[j]
-                    du = (fu[j] - fu[i]) * F
-                    dv = (fv[j] - fv[i]) * F
-                    s00 += du * dx
-                    s01 += du * dy
-                    s10 += dv * dx
-                    s11 += dv * dy
-            # div = d(fu)/dx + d(fv)/dy with the gradient rows L_i (s0., s1.)
-            out[i] = (L[i, 0, 0] * s00 + L[i, 0, 1] * s01) + (L[i, 1, 0] * s10 + L[i, 1, 1] * s11)
-
-    return divergence
+    for the fluid particles (others get 0), over the pairs of neighbours.pair_list; exact for
+    linear fields like `gradient`."""
+    for i in nb.prange(x.size):
+        out[i] = 0.0
+        if kind[i] != FLUID:
+            continue
+        s00 = 0.0
+        s01 = 0.0
+        s10 = 0.0
+        s11 = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = jj[k]
+            dx = x[i] - x[j]
+            dy = y[i] - y[j]
+            F = pf[k] * m[j] / rho[j]
+            du = (fu[j] - fu[i]) * F
+            dv = (fv[j] - fv[i]) * F
+            s00 += du * dx
+            s01 += du * dy
+            s10 += dv * dx
+            s11 += dv * dy
+        # div = d(fu)/dx + d(fv)/dy with the gradient rows L_i (s0., s1.)
+        out[i] = (L[i, 0, 0] * s00 + L[i, 0, 1] * s01) + (L[i, 1, 0] * s10 + L[i, 1, 1] * s11)

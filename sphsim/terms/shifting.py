@@ -19,8 +19,8 @@ from functools import lru_cache
 
 import numba as nb
 
-from ..kernels import kernel_dwdr, kernel_id, kernel_w
-from ..particles import FLUID, LOST
+from ..kernels import kernel_id, kernel_w
+from ..particles import FLUID
 from .renormalisation import invert_moment
 
 R_TENSILE = 0.2
@@ -31,12 +31,12 @@ def make_shifting(kernel: str):
     K = kernel_id(kernel)
 
     @nb.njit(cache=True, parallel=True)
-    def shifting(x, y, u, v, m, rho, kind, surface, cell, cell_start, nx, h, dx0, coef,
-                 max_shift, sx, sy, du, dv, near):
-        """Shift (sx, sy) and velocity change (du, dv) of every fluid particle; near[i] = 1
-        for fluid particles on or within 2h of a free-surface one (surface[j] = 1)."""
+    def shifting(x, y, u, v, m, rho, kind, surface, start, jj, pw, pf, h, dx0, coef, max_shift,
+                 sx, sy, du, dv, near):
+        """Shift (sx, sy) and velocity change (du, dv) of every fluid particle, over the pairs
+        (start, jj, pw, pf) of neighbours.pair_list; near[i] = 1 for fluid particles on or
+        within 2h of a free-surface one (surface[j] = 1)."""
         n = x.size
-        h2 = 4.0 * h * h
         w0 = kernel_w(dx0, h, K)
         D = coef * h * h
         cap2 = max_shift * max_shift
@@ -60,37 +60,29 @@ def make_shifting(kernel: str):
             gu1 = 0.0
             gv0 = 0.0
             gv1 = 0.0
-            ci = cell[i]
-            for dyc in range(-1, 2):
-                row = ci + dyc * nx
-                for j in range(cell_start[row - 1], cell_start[row + 2]):
-                    if kind[j] == LOST or j == i:
-                        continue
-                    dx = x[i] - x[j]
-                    dy = y[i] - y[j]
-                    r2 = dx * dx + dy * dy
-                    if r2 >= h2:
-                        continue
-                    if surface[j]:
-                        close = True
-                    r = r2 ** 0.5
-                    F = kernel_dwdr(r, h, K) / r * m[j] / rho[j]
-                    ma -= dx * dx * F
-                    mb -= dx * dy * F
-                    md -= dy * dy * F
-                    q = kernel_w(r, h, K) / w0
-                    q2 = q * q
-                    c = 1.0 + R_TENSILE * q2 * q2
-                    cx += c * F * dx
-                    cy += c * F * dy
-                    nx0 += F * dx
-                    ny0 += F * dy
-                    a = (u[j] - u[i]) * F
-                    b = (v[j] - v[i]) * F
-                    gu0 += a * dx
-                    gu1 += a * dy
-                    gv0 += b * dx
-                    gv1 += b * dy
+            for k in range(start[i], start[i + 1]):
+                j = jj[k]
+                dx = x[i] - x[j]
+                dy = y[i] - y[j]
+                if surface[j]:
+                    close = True
+                F = pf[k] * m[j] / rho[j]
+                ma -= dx * dx * F
+                mb -= dx * dy * F
+                md -= dy * dy * F
+                q = pw[k] / w0
+                q2 = q * q
+                c = 1.0 + R_TENSILE * q2 * q2
+                cx += c * F * dx
+                cy += c * F * dy
+                nx0 += F * dx
+                ny0 += F * dy
+                a = (u[j] - u[i]) * F
+                b = (v[j] - v[i]) * F
+                gu0 += a * dx
+                gu1 += a * dy
+                gv0 += b * dx
+                gv1 += b * dy
             ddx = -D * cx
             ddy = -D * cy
             if close:

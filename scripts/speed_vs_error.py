@@ -206,6 +206,15 @@ NOTES = [  # what the rows' dates alone do not say; kept here so a re-run keeps 
     "V-cycle applied without pyamg's two residual products (ppe.vcycle, amg.md): before it "
     "(02:00-02:16) dam_break 0.04 6.37, 0.02 31.18, 0.01 232.76 s per simulated second; "
     "wave_tank 0.04 1.49, 0.02 6.81, 0.01 36.11, first gauge -8.8%, -7.8%, -1.9%.",
+    "Session 16 (2026-12-14 04:37 - 05:32 UTC; bench 89.8 steps/s at 04:37): the ISPH rows "
+    "of dam_break and wave_tank and the WCSPH rows of dam_break, then WCSPH wave_tank 0.02 and "
+    "0.01, with ISPH's sums over one pair list per particle configuration "
+    "(neighbours.pair_list; isph_profile.md, session 16), whose results are those of the "
+    "session-15 code to round-off: the same errors to the digits shown and the same step "
+    "counts, but for the dam break, whose flow amplifies round-off, at dx 0.02 (671 steps "
+    "against 677) and 0.01 (1414 against 1476; per step 119.0 against 151.7 ms). Before it (session 15, 03:19-03:29 UTC): ISPH dam_break 0.04 "
+    "6.08, 0.02 28.25, 0.01 223.88 s per simulated second; wave_tank 0.04 1.43, 0.02 6.30, "
+    "0.01 34.97.",
 ]
 
 

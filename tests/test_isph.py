@@ -72,6 +72,10 @@ def test_system_symmetric_positive_definite(system):
     s, parts, code = system
     A, _ = _assemble(s, parts, code, 0.0, 0.0, np.zeros(parts.n))
     assert abs(A - A.T).max() == 0.0
+    # the assembly claims sorted columns (has_sorted_indices): each row strictly increasing
+    rows = np.repeat(np.arange(A.shape[0]), np.diff(A.indptr))
+    step = np.diff(A.indices)
+    assert np.all(step[rows[1:] == rows[:-1]] > 0)
     assert spla.eigsh(A, k=1, which="SA", tol=1e-6)[0][0] > 0
     ident = np.flatnonzero(code[np.argsort(parts.id)] < 0)
     assert np.all(A.diagonal()[ident] == 1.0)

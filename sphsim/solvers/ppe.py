@@ -111,6 +111,45 @@ def _system_row(i, x, y, m, rho, code, order, start, jj, pf, eta2, gx, gy, pd, c
     return diag, rhs, k
 
 
+ROW_BITS = 7  # rows of more than 2**ROW_BITS entries (19-37 seen) take the slow path
+
+
+@nb.njit(cache=True, inline="always")
+def _sort_row(cols, vals, s, e, key, tmp):
+    """Sort the row cols[s:e], vals[s:e] by column. In the local buffers key and tmp, with
+    each key carrying its entry's place in the row (column * 2**ROW_BITS + place), the
+    insertion sort moves one small array instead of two of the matrix: 5.7 against 7.1 ms for
+    the dam break's assembly at dx = 0.01 m, 20.3 against 26.7 ms for the wave tank's, the
+    same matrix (docs/validation/isph_profile.md, session 16)."""
+    m = e - s
+    if m > key.size:
+        for a in range(s + 1, e):
+            c = cols[a]
+            v = vals[a]
+            b = a - 1
+            while b >= s and cols[b] > c:
+                cols[b + 1] = cols[b]
+                vals[b + 1] = vals[b]
+                b -= 1
+            cols[b + 1] = c
+            vals[b + 1] = v
+        return
+    for a in range(m):
+        key[a] = (cols[s + a] << ROW_BITS) | a
+        tmp[a] = vals[s + a]
+    for a in range(1, m):
+        c = key[a]
+        b = a - 1
+        while b >= 0 and key[b] > c:
+            key[b + 1] = key[b]
+            b -= 1
+        key[b + 1] = c
+    for a in range(m):
+        c = key[a]
+        cols[s + a] = c >> ROW_BITS
+        vals[s + a] = tmp[c & ((1 << ROW_BITS) - 1)]
+
+
 @nb.njit(cache=True, parallel=True)
 def assemble_system(x, y, m, rho, code, order, start, jj, pf, h, gx, gy, pd, rhs):
     """Assembly of the ISPH pressure system over all particles, rows and columns numbered by
@@ -150,6 +189,8 @@ def assemble_system(x, y, m, rho, code, order, start, jj, pf, h, gx, gy, pd, rhs
     cols = np.empty(indptr[-1], np.int64)
     vals = np.empty(indptr[-1])
     for i in nb.prange(n):
+        key = np.empty(1 << ROW_BITS, np.int64)
+        tmp = np.empty(1 << ROW_BITS)
         r = order[i]
         s = indptr[r]
         if code[i] >= 0:
@@ -160,16 +201,7 @@ def assemble_system(x, y, m, rho, code, order, start, jj, pf, h, gx, gy, pd, rhs
             diag, k = 1.0, s
         cols[k] = r
         vals[k] = diag
-        for a in range(s + 1, k + 1):  # insertion sort of the row by column
-            c = cols[a]
-            v = vals[a]
-            b2 = a - 1
-            while b2 >= s and cols[b2] > c:
-                cols[b2 + 1] = cols[b2]
-                vals[b2 + 1] = vals[b2]
-                b2 -= 1
-            cols[b2 + 1] = c
-            vals[b2 + 1] = v
+        _sort_row(cols, vals, s, k + 1, key, tmp)
     return indptr, cols, vals
 
 

@@ -79,6 +79,20 @@ def one(scheme: str, n: float, steps: int) -> dict:
     return row
 
 
+NOTES = [  # what the table alone does not say; kept here so a re-run keeps it
+    "Measured 2026-12-14 05:57-06:04 UTC (session 16), alone on the cores, on the machine "
+    "running at about half the speed of the rows these replace (commit aba9af3, 2026-12-12, "
+    "when `sphsim bench` gave 146-186 steps/s on two threads, bench.txt; 89.8 today): then "
+    "WCSPH 0.196-0.305 us a "
+    "particle-step, 228-238 bytes a particle at the margin; ISPH 7.69-10.2 us, CG 10.9-16.2 "
+    "iterations a step, 1,520-1,641 bytes. Since then ISPH keeps its AMG hierarchy with a "
+    "Galerkin refresh (amg.md, session 15) and sums over a pair list built twice a step "
+    "(isph_profile.md, session 16), which holds 20 bytes a pair (19 pairs a particle here) "
+    "and raised the marginal memory to 2,031-2,800 bytes a particle; ISPH's cost per "
+    "particle-step now grows 19% from 3e5 to 1e6 particles, WCSPH's 2%.",
+]
+
+
 def write(rows, argv):
     import matplotlib
     matplotlib.use("Agg")
@@ -90,6 +104,7 @@ def write(rows, argv):
              "machine (numba on 2 threads). Dam break at rest for the timed steps; time per "
              "particle-step over the timed steps (first step apart); memory per particle = "
              "(peak RSS - RSS before the scene) / particles.", "",
+             *[x for n in NOTES for x in (n, "")],
              "| scheme | particles | dx [m] | steps | wall [s] | us / particle-step | "
              "first step [s] | scene build [s] | peak MB | bytes / particle | phases |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]

@@ -1,6 +1,8 @@
 """Incompressible SPH (ISPH): a projection step with a pressure Poisson equation (PPE).
 
-One step from level n (particles binned at x^n):
+One step from level n (particles binned at x^n); every sum over neighbours runs over the pairs
+within 2h and their kernel values (neighbours.pair_list), found at x^n and again after
+shifting:
 1. free surface by the arc method (Dilts 2000; or the divergence / kernel-sum criteria);
 2. particle shifting (Lind et al. 2012), when enabled, with the velocity carried to the
    shifted positions;

@@ -109,33 +109,84 @@ def _count_pairs(x, y, cell, cell_start, nx, ncell, r2max, count):
         count[i + 1] = k
 
 
+@nb.njit(cache=True)
+def _most_candidates(cell_start, nx, ny):
+    """The largest number of particles in any 3 x 3 block of cells (the gather's candidates)."""
+    most = 0
+    for cy in range(1, ny - 1):
+        for cx in range(1, nx - 1):
+            c = cy * nx + cx
+            k = 0
+            for dyc in range(-1, 2):
+                row = c + dyc * nx
+                k += cell_start[row + 2] - cell_start[row - 1]
+            most = max(most, k)
+    return most
+
+
 @lru_cache(maxsize=None)
 def _make_fill(K: int):
     @nb.njit(cache=True, parallel=True)
-    def fill(x, y, cell, cell_start, nx, ncell, h, start, jj, w, f):
+    def fill(x, y, cell, cell_start, nx, ncell, h, cap, chunks, start, jj, w, f):
+        # Candidates go to a local buffer without a branch (the index is written, the count
+        # moves only for a pair within 2h), then the kernel runs over the pairs alone: the
+        # unpredictable branch of one test per candidate cost more than the tests
+        # (docs/validation/isph_profile.md, session 17). Same pairs, order and values.
         h2 = 4.0 * h * h
-        for i in nb.prange(x.size):
-            ci = cell[i]
-            if ci >= ncell:
-                continue
-            k = start[i]
-            for dyc in range(-1, 2):
-                row = ci + dyc * nx
-                for j in range(cell_start[row - 1], cell_start[row + 2]):
-                    dx = x[i] - x[j]
-                    dy = y[i] - y[j]
-                    r2 = dx * dx + dy * dy
-                    if r2 < h2 and j != i:
-                        r = r2 ** 0.5
-                        jj[k] = j
-                        w[k] = kernel_w(r, h, K)
-                        f[k] = kernel_dwdr(r, h, K) / r if r > 0.0 else 0.0
-                        k += 1
+        n = x.size
+        for t in nb.prange(chunks):
+            bj = np.empty(cap, np.int32)
+            br = np.empty(cap)
+            for i in range(t * n // chunks, (t + 1) * n // chunks):
+                ci = cell[i]
+                if ci >= ncell:
+                    continue
+                k = 0
+                xi = x[i]
+                yi = y[i]
+                for dyc in range(-1, 2):
+                    row = ci + dyc * nx
+                    for j in range(cell_start[row - 1], cell_start[row + 2]):
+                        dx = xi - x[j]
+                        dy = yi - y[j]
+                        r2 = dx * dx + dy * dy
+                        bj[k] = j
+                        br[k] = r2
+                        k += (r2 < h2) & (j != i)
+                s = start[i]
+                for m in range(k):
+                    r = br[m] ** 0.5
+                    jj[s + m] = bj[m]
+                    w[s + m] = kernel_w(r, h, K)
+                    f[s + m] = kernel_dwdr(r, h, K) / r if r > 0.0 else 0.0
 
     return fill
 
 
-def pair_list(x, y, cell, cell_start, grid: Grid, h: float, kernel: str) -> Pairs:
+class PairBuffer:
+    """Storage that `pair_list` builds into and reuses from one call to the next, so that a
+    solver building lists every step does not take fresh pages from the system each time
+    (first-touch page faults in the parallel fill cost about 1.4 ms of the dam break's 7.6 ms
+    list at dx = 0.01 m). A list built into a buffer is valid until the next build into it."""
+
+    def __init__(self):
+        self.count = self.start = self.j = self.w = self.f = None
+
+    def take(self, n: int):
+        if self.count is None or self.count.size != n + 1:
+            self.count = np.empty(n + 1, np.int64)
+            self.start = np.empty(n + 1, np.int64)
+        return self.count, self.start
+
+    def arrays(self, m: int):
+        if self.j is None or self.j.size < m:
+            cap = m + m // 8 + 64
+            self.j, self.w, self.f = np.empty(cap, np.int32), np.empty(cap), np.empty(cap)
+        return self.j[:m], self.w[:m], self.f[:m]
+
+
+def pair_list(x, y, cell, cell_start, grid: Grid, h: float, kernel: str,
+              buf: PairBuffer | None = None) -> Pairs:
     """The pairs within 2h of particles sorted by `bin_particles` (those in the overflow
     bucket have none and are nobody's neighbour). One gather over the cells here, so that the
     several sums of an ISPH step (free surface, shifting, prediction, pressure matrix,
@@ -143,14 +194,17 @@ def pair_list(x, y, cell, cell_start, grid: Grid, h: float, kernel: str) -> Pair
     cells and take W and W' from the list rather than evaluate them each time: 1.3 against
     6.7 ms for the renormalised gradient of the dam break at dx = 0.01 m (23,618 particles,
     2 threads), for 8 ms to build the list (docs/validation/isph_profile.md, session 16).
-    Memory: 20 bytes a pair."""
+    Memory: 20 bytes a pair. With `buf` the arrays are views of its storage (see PairBuffer).
+    """
     n = x.size
-    count = np.zeros(n + 1, np.int64)
+    buf = PairBuffer() if buf is None else buf
+    count, start = buf.take(n)
+    count[0] = 0
     _count_pairs(x, y, cell, cell_start, grid.nx, grid.ncell, 4.0 * h * h, count)
-    start = np.cumsum(count)
+    np.cumsum(count, out=start)
     m = int(start[-1])
-    jj = np.empty(m, np.int32)
-    w = np.empty(m)
-    f = np.empty(m)
-    _make_fill(kernel_id(kernel))(x, y, cell, cell_start, grid.nx, grid.ncell, h, start, jj, w, f)
+    jj, w, f = buf.arrays(m)
+    cap = _most_candidates(cell_start, grid.nx, grid.ny) + 1
+    _make_fill(kernel_id(kernel))(x, y, cell, cell_start, grid.nx, grid.ncell, h, cap,
+                                  8 * nb.get_num_threads(), start, jj, w, f)
     return Pairs(start, jj, w, f)

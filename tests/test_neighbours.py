@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from sphsim.kernels import dwdr_quartic, w_quartic
-from sphsim.neighbours import Grid, bin_particles, pair_list
+from sphsim.neighbours import Grid, PairBuffer, bin_particles, pair_list
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
@@ -43,6 +43,31 @@ def test_pair_list_matches_brute_force(seed):
         f = np.array([dwdr_quartic(v, h) / v if v > 0 else 0.0 for v in r])
         np.testing.assert_allclose(pr.f[pr.start[i]:pr.start[i + 1]], f, rtol=1e-12, atol=0)
     assert np.any(pr.f == 0.0), "the coincident particles should have a pair with f = 0"
+
+
+def test_pair_list_into_a_reused_buffer():
+    """Lists built one after another into one PairBuffer equal lists built afresh, also when
+    the second needs more room (a dense cluster: 400 particles in one cell, many more
+    candidates than a lattice gives) and when the third needs less."""
+    rng = np.random.default_rng(4)
+    h = 0.025
+    g = Grid.around(0, 1, 0, 0.6, 2 * h)
+    buf = PairBuffer()
+    for n, cluster in ((800, 0), (1500, 400), (600, 0)):
+        x = rng.uniform(0, 1, n)
+        y = rng.uniform(0, 0.6, n)
+        x[:cluster] = 0.5 + rng.uniform(0, 0.2 * h, cluster)
+        y[:cluster] = 0.3 + rng.uniform(0, 0.2 * h, cluster)
+        perm, cs, cell, _ = bin_particles(x, y, np.ones(n, bool), g.xmin, g.ymin, g.size,
+                                          g.nx, g.ny)
+        xs, ys = x[perm], y[perm]
+        fresh = pair_list(xs, ys, cell, cs, g, h, "wendland")
+        into = pair_list(xs, ys, cell, cs, g, h, "wendland", buf)
+        for a, b in zip(fresh, into):
+            np.testing.assert_array_equal(a, b)
+        assert into.j.base is buf.j and into.start is buf.start
+        if cluster:
+            assert np.diff(into.start).max() >= cluster - 1
 
 
 def test_particles_leaving_grid_go_to_overflow():

@@ -57,7 +57,7 @@ import numpy as np
 
 from ..damping import apply_layers
 from ..health import Diagnosis
-from ..neighbours import pair_list
+from ..neighbours import PairBuffer, pair_list
 from ..particles import BOUNDARY, FLUID, LOST
 from ..terms.boundary_force import make_boundary_forces_renormalised
 from ..terms.collision import collision_control
@@ -114,6 +114,7 @@ class ISPH:
         ph, so = case.physics, case.solver
         self.opts = so.isph
         self.kernel = so.kernel
+        self.pair_bufs = (PairBuffer(), PairBuffer())  # at x^n, after shifting
         self.grid = scene.grid
         self.h = case.h
         self.dx = so.dx
@@ -206,7 +207,7 @@ class ISPH:
         cell, cs = self.cell, self.cell_start
         x, y, u, v, m, rho, kind = parts.x, parts.y, parts.u, parts.v, parts.m, parts.rho, parts.kind
         t0 = time.perf_counter()
-        pr = pair_list(x, y, cell, cs, self.grid, h, self.kernel)
+        pr = pair_list(x, y, cell, cs, self.grid, h, self.kernel, self.pair_bufs[0])
         t0 = self._tick("neighbours", t0)
 
         arc = np.zeros(n, np.int8)
@@ -240,7 +241,8 @@ class ISPH:
             y += sy
             u += du
             v += dv
-            pr = pair_list(x, y, cell, cs, self.grid, h, self.kernel)  # at the shifted positions
+            pr = pair_list(x, y, cell, cs, self.grid, h, self.kernel,
+                           self.pair_bufs[1])  # at the shifted positions
             t0 = self._tick("shifting", t0)
 
         walls = kind == BOUNDARY

@@ -219,9 +219,10 @@ class ISPH(_Model):
     refresh: bool = _f(
         True, "", "between rebuilds, recompute the hierarchy's coarse matrices from each new "
                   "system with its interpolation kept (Galerkin refresh, a quarter to a half of "
-                  "a rebuild's cost) before every solve, once a solve has taken more CG "
-                  "iterations than the one after the last rebuild (still water never does); "
-                  "off: the hierarchy is used as it is")
+                  "a rebuild's cost), once a solve has taken more CG iterations than the one "
+                  "after the last rebuild (still water never does), whenever the CG time that "
+                  "the stale hierarchy has cost since the last refresh (or would cost in one "
+                  "solve) reaches the refresh's time; off: the hierarchy is used as it is")
     free_surface: Literal["arc", "divergence", "density"] = _f(
         "arc", "", "free-surface detection (Dirichlet pressure there): arc method (Dilts 2000), divergence "
                    "of position < 1.5, or kernel sum < 0.9")

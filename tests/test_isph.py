@@ -191,6 +191,33 @@ def test_stale_hierarchy_is_refreshed_before_it_is_rebuilt(system):
         assert (ps.stats["rebuilds"], ps.stats["refreshes"]) == ((1, 1) if refresh else (2, 0))
 
 
+def test_refresh_is_not_repeated_while_it_has_nothing_to_gain(system):
+    """Once refreshed on the new system, solves of that system cost no more iterations than
+    the one after the refresh: with a staleness measured as cheap, the refresh is not repeated
+    before each of them (it was, with the rule of session 15); a hierarchy whose staleness
+    costs more CG time in one solve than a refresh takes, or has cost that much since the last
+    one, is refreshed (PressureSolver._refresh_due). The rates are set by hand: measured, they
+    are wall times."""
+    s, parts, code = system
+    A, b, A2, b2 = _two_systems(s, parts, code)
+    ps = _pressure_solver("solver.isph.amg=ruge_stuben", "solver.isph.rebuild_factor=100")
+    ps.solve(A, b, np.zeros(parts.n))
+    ps.solve(A2, b2, np.zeros(parts.n))  # stale: slowed
+    ps.solve(A2, b2, np.zeros(parts.n))  # refreshed
+    assert ps.stats["refreshes"] == 1
+    ps.ref_rate = 0.0
+    for _ in range(4):
+        ps.solve(A2, b2, np.zeros(parts.n))
+    assert ps.stats["refreshes"] == 1 and ps.stats["rebuilds"] == 1
+    assert ps.ref_cost > 0 and ps.ref_excess == 0.0
+    ps.ref_rate, ps.ref_excess = 0.1 * ps.ref_cost, 0.5 * ps.ref_cost
+    assert not ps._refresh_due()
+    ps.ref_excess = ps.ref_cost  # the stale solves have cost a refresh
+    assert ps._refresh_due()
+    ps.ref_rate, ps.ref_excess = ps.ref_cost, 0.0  # one stale solve costs a refresh
+    assert ps._refresh_due()
+
+
 @pytest.fixture(scope="module")
 def still(tmp_path_factory):
     out = {}

@@ -242,8 +242,9 @@ class SolveFailed(RuntimeError):
 class PressureSolver:
     """CG on the pressure system, preconditioned by a pyamg hierarchy that is kept from step to
     step (the system changes slowly and its numbering is fixed), its coarse matrices
-    recomputed from each new system (`refresh`, see `_refresh`) once a solve has taken more
-    iterations than the one right after the last rebuild (still water never does), and
+    recomputed from a new system (`refresh`, see `_refresh`), once a solve has taken more
+    iterations than the one right after the last rebuild (still water never does), whenever
+    the iterations a stale hierarchy costs outweigh the refresh's time (`_refresh_due`), and
     rebuilt (a hierarchy not refreshed yet gets a refresh first), with
     `rebuild: iterations` (default), when the count grows past `rebuild_factor` times the
     count after the last rebuild (and by more than 4); with `rebuild: cost`, once the time
@@ -274,6 +275,12 @@ class PressureSolver:
         self.every = opts.rebuild_every
         self.refresh = opts.refresh
         self.slowed = False
+        self.ref_cost = None
+        self.ref_base = 0
+        self.ref_age = 0
+        self.ref_excess = 0.0
+        self.ref_rate = None
+        self.ref_due = False
         self.ml = None
         self.M = None
         self.base = None
@@ -333,8 +340,22 @@ class PressureSolver:
         change_smoothers(ml, SMOOTHING["presmoother"], SMOOTHING["postsmoother"])
         self.M = vcycle(ml)
         t = time.perf_counter() - t0
+        self.ref_cost = t
         self.stats["setup_time"] += t
         self.stats["refreshes"] += 1
+
+    def _refresh_due(self):
+        """Whether to refresh before this solve. A kept hierarchy j solves past its last refresh
+        makes CG take more iterations than a refreshed one, whose time adds up; a refresh
+        costs R (its own time, `ref_cost`). Refresh before every solve when one solve's
+        excess per solve of age (`ref_rate`) is at least R (the dam break at dx = 0.01 m:
+        about 55 against 17 ms); otherwise once the excess since the last refresh adds up to
+        R (rent or buy: within twice the best cost; the developed wave tank at dx = 0.01 m
+        refreshes every four steps or so, its R about 46 ms; docs/validation/amg.md,
+        session 17). Until both are known, refresh."""
+        if self.ref_due or self.ref_rate is None or self.ref_cost is None:
+            return True
+        return self.ref_rate >= self.ref_cost or self.ref_excess >= self.ref_cost
 
     def _cg(self, A, b, x0, M, maxiter):
         import time
@@ -359,7 +380,7 @@ class PressureSolver:
         if self.M is None or self.age >= self.every or self.ml is not None and \
                 self.ml.levels[0].A.shape != A.shape:
             self._build(A)
-        elif self.refresh and self.ml is not None and self.slowed:
+        elif self.refresh and self.ml is not None and self.slowed and self._refresh_due():
             self._refresh(A)
             refreshed = True
         x, info, its = self._cg(A, b, x0, self.M, self.maxiter)
@@ -383,6 +404,13 @@ class PressureSolver:
                               f"after {its} CG iterations (tolerance {self.rtol:g}, "
                               f"preconditioner {self.kind}, then Jacobi)")
         if self.M is not None:
+            if fresh or refreshed or self.base is None:
+                self.ref_base, self.ref_age, self.ref_excess, self.ref_due = its, 0, 0.0, False
+            else:
+                excess = max(its - self.ref_base, 0) * self.last_solve / max(its, 1)
+                self.ref_age += 1
+                self.ref_excess += excess
+                self.ref_rate = excess / self.ref_age
             if fresh or self.base is None:
                 self.base = max(its, 1)
             else:
@@ -394,6 +422,8 @@ class PressureSolver:
                 # a hierarchy that has not been refreshed yet gets a refresh before a rebuild
                 if over and (refreshed or not self.refresh or self.ml is None):
                     self.M = None
+                elif over:
+                    self.ref_due = True
             self.slowed = self.slowed or its > self.base
             self.age += 1
         return x

@@ -15,8 +15,8 @@ from sphsim.post.dam_break import front_comparison
 from sphsim.post.hydrostatic import hydrostatic_comparison
 from sphsim.post.result import open_result
 from sphsim.simulation import Simulation
-from sphsim.solvers.ppe import (DIRICHLET, IGNORED, UNKNOWN_FLUID, UNKNOWN_WALL, PressureSolver,
-                                system_matrix, wall_reach)
+from sphsim.solvers.ppe import (DIRICHLET, IGNORED, REFRESH_ITERATIONS, UNKNOWN_FLUID,
+                                UNKNOWN_WALL, PressureSolver, system_matrix, wall_reach)
 from sphsim.terms.free_surface import detect
 from tests.conftest import CASES
 
@@ -175,6 +175,31 @@ def test_vcycle_is_pyamgs_preconditioner_without_its_residuals(system, amg):
     np.testing.assert_allclose(ps.M @ r, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
 
 
+@pytest.mark.parametrize("amg", ["smoothed_aggregation", "ruge_stuben"])
+def test_compiled_vcycle_is_pyamgs_to_the_bit(system, amg):
+    """multigrid.VCycle gives pyamg's own V-cycle (`MultilevelSolver.__solve` from a zero
+    guess) to the last bit, on a built hierarchy and on a refreshed one."""
+    from sphsim.solvers.multigrid import VCycle
+    s, parts, code = system
+    A, _ = _assemble(s, parts, code, 0.0, -9810.0, np.zeros(parts.n))
+    ps = _pressure_solver(f"solver.isph.amg={amg}")
+    ps._build(A)
+    rng = np.random.default_rng(6)
+    for refresh in (False, True):
+        if refresh:
+            ps._refresh(A * 1.01)
+            ml = ps.refreshed
+        else:
+            ml = ps.ml
+        assert VCycle.supports(ml) and len(ml.levels) > 1
+        M = VCycle(ml)
+        for _ in range(3):
+            r = rng.standard_normal(A.shape[0])
+            ref = np.zeros_like(r)
+            ml._MultilevelSolver__solve(0, ref, r, "V")
+            np.testing.assert_array_equal(M(r), ref)
+
+
 def test_stale_hierarchy_is_refreshed_before_it_is_rebuilt(system):
     """A solve slow enough for the rebuild rule, made with a hierarchy not refreshed since its
     build, is followed by a refresh, not a rebuild; without the refresh it is rebuilt."""
@@ -196,8 +221,7 @@ def test_refresh_is_not_repeated_while_it_has_nothing_to_gain(system):
     the one after the refresh: with a staleness measured as cheap, the refresh is not repeated
     before each of them (it was, with the rule of session 15); a hierarchy whose staleness
     costs more CG time in one solve than a refresh takes, or has cost that much since the last
-    one, is refreshed (PressureSolver._refresh_due). The rates are set by hand: measured, they
-    are wall times."""
+    one, is refreshed (PressureSolver._refresh_due), all counted in CG iterations."""
     s, parts, code = system
     A, b, A2, b2 = _two_systems(s, parts, code)
     ps = _pressure_solver("solver.isph.amg=ruge_stuben", "solver.isph.rebuild_factor=100")
@@ -205,16 +229,17 @@ def test_refresh_is_not_repeated_while_it_has_nothing_to_gain(system):
     ps.solve(A2, b2, np.zeros(parts.n))  # stale: slowed
     ps.solve(A2, b2, np.zeros(parts.n))  # refreshed
     assert ps.stats["refreshes"] == 1
-    ps.ref_rate = 0.0
+    ps.ref_rate = 0  # as if a stale solve had cost nothing
     for _ in range(4):
         ps.solve(A2, b2, np.zeros(parts.n))
     assert ps.stats["refreshes"] == 1 and ps.stats["rebuilds"] == 1
-    assert ps.ref_cost > 0 and ps.ref_excess == 0.0
-    ps.ref_rate, ps.ref_excess = 0.1 * ps.ref_cost, 0.5 * ps.ref_cost
+    assert ps.ref_excess == 0
+    K = REFRESH_ITERATIONS
+    ps.ref_rate, ps.ref_excess = 1, K - 1
     assert not ps._refresh_due()
-    ps.ref_excess = ps.ref_cost  # the stale solves have cost a refresh
+    ps.ref_excess = K  # the stale solves have cost a refresh
     assert ps._refresh_due()
-    ps.ref_rate, ps.ref_excess = ps.ref_cost, 0.0  # one stale solve costs a refresh
+    ps.ref_rate, ps.ref_excess = K, 0  # one stale solve costs a refresh
     assert ps._refresh_due()
 
 

@@ -235,6 +235,12 @@ SMOOTHING = {"presmoother": ("gauss_seidel", {"sweep": "forward"}),
 """The V-cycle's smoothers: a symmetric pair (see PressureSolver)."""
 
 
+REFRESH_ITERATIONS = 5
+"""A Galerkin refresh's cost in CG iterations, about: 18.6 ms against 3.2 ms an iteration on
+the dam break at dx = 0.01 m (23,618 unknowns), 45 against 10.3 ms on the wave tank at
+dx = 0.01 m (45,229 unknowns, twice the non-zeros a row), with multigrid.VCycle (session 17)."""
+
+
 class SolveFailed(RuntimeError):
     """The pressure solve did not converge, even with a fresh hierarchy and the fallback."""
 
@@ -275,13 +281,13 @@ class PressureSolver:
         self.every = opts.rebuild_every
         self.refresh = opts.refresh
         self.slowed = False
-        self.ref_cost = None
         self.ref_base = 0
         self.ref_age = 0
-        self.ref_excess = 0.0
+        self.ref_excess = 0
         self.ref_rate = None
         self.ref_due = False
         self.ml = None
+        self.refreshed = None
         self.M = None
         self.base = None
         self.age = 0
@@ -338,24 +344,25 @@ class PressureSolver:
         levels.append(lv)
         ml = MultilevelSolver(levels, coarse_solver="pinv")
         change_smoothers(ml, SMOOTHING["presmoother"], SMOOTHING["postsmoother"])
+        self.refreshed = ml
         self.M = vcycle(ml)
         t = time.perf_counter() - t0
-        self.ref_cost = t
         self.stats["setup_time"] += t
         self.stats["refreshes"] += 1
 
     def _refresh_due(self):
         """Whether to refresh before this solve. A kept hierarchy j solves past its last refresh
-        makes CG take more iterations than a refreshed one, whose time adds up; a refresh
-        costs R (its own time, `ref_cost`). Refresh before every solve when one solve's
-        excess per solve of age (`ref_rate`) is at least R (the dam break at dx = 0.01 m:
-        about 55 against 17 ms); otherwise once the excess since the last refresh adds up to
-        R (rent or buy: within twice the best cost; the developed wave tank at dx = 0.01 m
-        refreshes every four steps or so, its R about 46 ms; docs/validation/amg.md,
-        session 17). Until both are known, refresh."""
-        if self.ref_due or self.ref_rate is None or self.ref_cost is None:
+        makes CG take more iterations than a refreshed one; a refresh costs about
+        REFRESH_ITERATIONS of them. Refresh once the excess since the last refresh adds up to
+        that (rent or buy, within twice the best cost: the developed wave tank at dx = 0.01 m
+        refreshes every five steps), and before every solve once one stale solve's excess per
+        solve of age (`ref_rate`) has reached it (the dam break at dx = 0.01 m: 6 to 15
+        iterations more one step stale), as every solve was refreshed before session 17
+        (docs/validation/amg.md). Counted in iterations, not seconds, so that a run repeats
+        to the bit."""
+        if self.ref_due or self.ref_rate is None:
             return True
-        return self.ref_rate >= self.ref_cost or self.ref_excess >= self.ref_cost
+        return max(self.ref_rate, self.ref_excess) >= REFRESH_ITERATIONS
 
     def _cg(self, A, b, x0, M, maxiter):
         import time
@@ -405,9 +412,9 @@ class PressureSolver:
                               f"preconditioner {self.kind}, then Jacobi)")
         if self.M is not None:
             if fresh or refreshed or self.base is None:
-                self.ref_base, self.ref_age, self.ref_excess, self.ref_due = its, 0, 0.0, False
+                self.ref_base, self.ref_age, self.ref_excess, self.ref_due = its, 0, 0, False
             else:
-                excess = max(its - self.ref_base, 0) * self.last_solve / max(its, 1)
+                excess = max(its - self.ref_base, 0)
                 self.ref_age += 1
                 self.ref_excess += excess
                 self.ref_rate = excess / self.ref_age
@@ -445,13 +452,19 @@ def vcycle(ml):
     """One V-cycle of the pyamg hierarchy `ml` from a zero guess, as a LinearOperator for CG.
     pyamg's own `aspreconditioner` runs `solve(b, maxiter=1)`, which also forms the residual
     b - A x before and after the cycle for its stopping test: two fine-level products per CG
-    iteration that the preconditioner does not use. This applies the cycle alone (pyamg's
-    `MultilevelSolver.__solve`, the same operator); with a pyamg that lacks it, pyamg's."""
+    iteration that the preconditioner does not use. This applies the cycle alone, pyamg's
+    `MultilevelSolver.__solve` with its level loops compiled (multigrid.VCycle, the same
+    operator to the last bit); for a hierarchy that one does not take, pyamg's `__solve`, and
+    with a pyamg that lacks it, `aspreconditioner`."""
     import scipy.sparse.linalg as spla
+
+    from .multigrid import VCycle
+    A = ml.levels[0].A
+    if VCycle.supports(ml):
+        return spla.LinearOperator(A.shape, matvec=VCycle(ml), dtype=A.dtype)
     cycle = getattr(ml, "_MultilevelSolver__solve", None)
     if cycle is None or len(ml.levels) == 1:
         return ml.aspreconditioner(cycle="V")
-    A = ml.levels[0].A
 
     def apply(b):
         b = np.ravel(b)

@@ -1,0 +1,151 @@
+"""One V-cycle of a pyamg hierarchy, with the level loops in numba.
+
+pyamg's cycle (`MultilevelSolver.__solve`) runs each level from Python: the smoother through
+its Python wrapper, the residual b - A x, the restriction and the prolongation as scipy
+products, each with its temporary arrays, on one thread. Here the same operations, in the same
+order and with the same sums (so the same vector to the last bit, test_isph), run as compiled
+loops on arrays kept from one cycle to the next, the residual, restriction and prolongation
+of the larger levels on all threads; the Gauss-Seidel sweeps stay sequential, as they must to
+be Gauss-Seidel. The coarsest level's solve is pyamg's own (its pseudo-inverse, BLAS).
+docs/validation/amg.md (session 17) has the timings.
+"""
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+PARALLEL_ROWS = 4000
+"""Levels with at least this many rows run their products on all threads."""
+
+
+@nb.njit(cache=True)
+def _gs_forward(Ap, Aj, Ax, x, b):
+    """One forward Gauss-Seidel sweep, as pyamg's gauss_seidel(sweep='forward')."""
+    for i in range(x.size):
+        rsum = 0.0
+        diag = 0.0
+        for k in range(Ap[i], Ap[i + 1]):
+            j = Aj[k]
+            if j == i:
+                diag = Ax[k]
+            else:
+                rsum += Ax[k] * x[j]
+        if diag != 0.0:
+            x[i] = (b[i] - rsum) / diag
+
+
+@nb.njit(cache=True)
+def _gs_backward(Ap, Aj, Ax, x, b):
+    """One backward Gauss-Seidel sweep, as pyamg's gauss_seidel(sweep='backward')."""
+    for i in range(x.size - 1, -1, -1):
+        rsum = 0.0
+        diag = 0.0
+        for k in range(Ap[i], Ap[i + 1]):
+            j = Aj[k]
+            if j == i:
+                diag = Ax[k]
+            else:
+                rsum += Ax[k] * x[j]
+        if diag != 0.0:
+            x[i] = (b[i] - rsum) / diag
+
+
+def _make_products(parallel: bool):
+    rows = nb.prange if parallel else range
+
+    @nb.njit(cache=True, parallel=parallel)
+    def residual(Ap, Aj, Ax, x, b, r):
+        """r = b - A x."""
+        for i in rows(r.size):
+            s = 0.0
+            for k in range(Ap[i], Ap[i + 1]):
+                s += Ax[k] * x[Aj[k]]
+            r[i] = b[i] - s
+
+    @nb.njit(cache=True, parallel=parallel)
+    def matvec(Mp, Mj, Mx, v, out):
+        """out = M v."""
+        for i in rows(out.size):
+            s = 0.0
+            for k in range(Mp[i], Mp[i + 1]):
+                s += Mx[k] * v[Mj[k]]
+            out[i] = s
+
+    @nb.njit(cache=True, parallel=parallel)
+    def add_matvec(Mp, Mj, Mx, v, out):
+        """out += M v."""
+        for i in rows(out.size):
+            s = 0.0
+            for k in range(Mp[i], Mp[i + 1]):
+                s += Mx[k] * v[Mj[k]]
+            out[i] += s
+
+    return residual, matvec, add_matvec
+
+
+_SERIAL = _make_products(False)
+_PARALLEL = _make_products(True)
+
+
+def _csr(M):
+    """The CSR arrays, the indices as unsigned views: numba wraps negative indices of a
+    signed type at run time, which made its matrix-vector loop twice as slow as scipy's
+    (0.94 against 0.44 ms on the dam break's system at dx = 0.01 m; unsigned, 0.41)."""
+    if M.format == "bsr":  # smoothed aggregation's, with 1 x 1 blocks (supports)
+        M = M.tocsr()
+    u = {4: np.uint32, 8: np.uint64}
+    return (M.indptr.view(u[M.indptr.itemsize]), M.indices.view(u[M.indices.itemsize]),
+            M.data)
+
+
+class VCycle:
+    """x = M b for the V-cycle of `ml` from a zero guess: pyamg's `__solve(0, x, b, 'V')` with
+    x = 0 for a hierarchy whose smoothers are one forward Gauss-Seidel sweep before the coarse
+    correction and one backward sweep after (ppe.SMOOTHING, which every hierarchy of
+    ppe.PressureSolver has)."""
+
+    def __init__(self, ml):
+        self.ml = ml
+        lv = ml.levels
+        self.n = [L.A.shape[0] for L in lv]
+        self.A = [_csr(L.A) for L in lv[:-1]]
+        self.R = [_csr(L.R) for L in lv[:-1]]
+        self.P = [_csr(L.P) for L in lv[:-1]]
+        self.ops = [_PARALLEL if n >= PARALLEL_ROWS else _SERIAL for n in self.n]
+        self.x = [None] + [np.empty(n) for n in self.n[1:]]
+        self.b = [None] + [np.empty(n) for n in self.n[1:]]
+        self.r = [np.empty(n) for n in self.n[:-1]]
+
+    @staticmethod
+    def supports(ml) -> bool:
+        """Whether the hierarchy's levels are ones this cycle takes: CSR (or BSR with 1 x 1
+        blocks, as smoothed aggregation makes for a scalar problem), float64."""
+        try:
+            for L in ml.levels[:-1]:
+                for M in (L.A, L.R, L.P):
+                    if M.dtype != np.float64 or not (
+                            M.format == "csr" or M.format == "bsr" and M.blocksize == (1, 1)):
+                        return False
+            return len(ml.levels) > 1 and ml.levels[-1].A.dtype == np.float64
+        except AttributeError:
+            return False
+
+    def __call__(self, b):
+        b = np.ascontiguousarray(np.ravel(b), dtype=np.float64)
+        last = len(self.n) - 1
+        x0 = np.zeros_like(b)
+        xs = [x0] + self.x[1:]
+        bs = [b] + self.b[1:]
+        for lvl in range(last):
+            x, bl, r = xs[lvl], bs[lvl], self.r[lvl]
+            if lvl:
+                x[:] = 0.0
+            _gs_forward(*self.A[lvl], x, bl)
+            residual, matvec, _ = self.ops[lvl]
+            residual(*self.A[lvl], x, bl, r)
+            matvec(*self.R[lvl], r, bs[lvl + 1])
+        xs[last][:] = self.ml.coarse_solver(self.ml.levels[-1].A, bs[last])
+        for lvl in range(last - 1, -1, -1):
+            self.ops[lvl][2](*self.P[lvl], xs[lvl + 1], xs[lvl])
+            _gs_backward(*self.A[lvl], xs[lvl], bs[lvl])
+        return x0

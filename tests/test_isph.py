@@ -200,6 +200,61 @@ def test_compiled_vcycle_is_pyamgs_to_the_bit(system, amg):
             np.testing.assert_array_equal(M(r), ref)
 
 
+@pytest.mark.parametrize("amg", ["smoothed_aggregation", "ruge_stuben"])
+def test_galerkin_products_are_scipys_to_the_bit(system, amg):
+    """galerkin.matmul gives scipy's A @ B (same columns in the same order, same values to the
+    bit), on the coarse products of a hierarchy and on a product with exact cancellations,
+    whose zeros scipy drops."""
+    import scipy.sparse as sp
+
+    from sphsim.solvers.galerkin import galerkin_product, matmul
+    s, parts, code = system
+    A, _ = _assemble(s, parts, code, 0.0, -9810.0, np.zeros(parts.n))
+    ps = _pressure_solver(f"solver.isph.amg={amg}")
+    ps._build(A)
+    Ak = A
+    for L in ps.ml.levels[:-1]:
+        R, P = sp.csr_matrix(L.R), sp.csr_matrix(L.P)
+        for got, ref in ((matmul(Ak, P), Ak @ P),
+                         (galerkin_product(R, Ak, P), (R @ Ak @ P).tocsr())):
+            for a, b in ((got.indptr, ref.indptr), (got.indices, ref.indices),
+                         (got.data, ref.data)):
+                np.testing.assert_array_equal(a, b)
+        Ak = (R @ Ak @ P).tocsr()
+    M = sp.csr_matrix(np.array([[1.0, 1.0, 0.0], [0.0, 2.0, 3.0]]))
+    N = sp.csr_matrix(np.array([[1.0, 0.0], [-1.0, 4.0], [0.0, 1.0]]))
+    got, ref = matmul(M, N), M @ N
+    assert got.nnz == ref.nnz == 3  # (0, 0) cancels exactly
+    np.testing.assert_array_equal(got.toarray(), ref.toarray())
+    np.testing.assert_array_equal(got.indices, ref.indices)
+
+
+def test_cg_is_scipys_to_the_bit(system):
+    """solvers.cg.cg gives scipy.sparse.linalg.cg's iterate and iteration count to the bit,
+    with the V-cycle and with Jacobi, from zero and from a warm start, and says when it ran
+    out of iterations."""
+    import scipy.sparse.linalg as spla
+
+    from sphsim.solvers.cg import cg
+    s, parts, code = system
+    A, b = _assemble(s, parts, code, 0.0, -9810.0, np.zeros(parts.n))
+    ps = _pressure_solver("solver.isph.amg=ruge_stuben")
+    ps._build(A)
+    d = A.diagonal()
+    jacobi = spla.LinearOperator(A.shape, matvec=lambda r: r / d, dtype=float)
+    warm = np.random.default_rng(7).standard_normal(parts.n) * np.abs(b).max() / 1e3
+    for M in (ps.M, jacobi):
+        for x0 in (np.zeros(parts.n), warm):
+            for maxiter in (500, 2):
+                its = [0]
+                ref, info = spla.cg(A, b, x0=x0.copy(), rtol=1e-6, atol=0.0, maxiter=maxiter,
+                                    M=M, callback=lambda _: its.__setitem__(0, its[0] + 1))
+                x, got_info, got_its = cg(A, b, x0, M, 1e-6, maxiter)
+                np.testing.assert_array_equal(x, ref)
+                assert (got_info, got_its) == (info, its[0])
+                assert (info == 0) == (maxiter == 500)
+
+
 def test_stale_hierarchy_is_refreshed_before_it_is_rebuilt(system):
     """A solve slow enough for the rebuild rule, made with a hierarchy not refreshed since its
     build, is followed by a refresh, not a rebuild; without the refresh it is rebuilt."""

@@ -87,7 +87,13 @@ _SERIAL = _make_products(False)
 _PARALLEL = _make_products(True)
 
 
-def _csr(M):
+def products(rows: int):
+    """(residual, matvec, add_matvec) for a matrix of this many rows: on all threads from
+    PARALLEL_ROWS up."""
+    return _PARALLEL if rows >= PARALLEL_ROWS else _SERIAL
+
+
+def csr_arrays(M):
     """The CSR arrays, the indices as unsigned views: numba wraps negative indices of a
     signed type at run time, which made its matrix-vector loop twice as slow as scipy's
     (0.94 against 0.44 ms on the dam break's system at dx = 0.01 m; unsigned, 0.41)."""
@@ -108,10 +114,10 @@ class VCycle:
         self.ml = ml
         lv = ml.levels
         self.n = [L.A.shape[0] for L in lv]
-        self.A = [_csr(L.A) for L in lv[:-1]]
-        self.R = [_csr(L.R) for L in lv[:-1]]
-        self.P = [_csr(L.P) for L in lv[:-1]]
-        self.ops = [_PARALLEL if n >= PARALLEL_ROWS else _SERIAL for n in self.n]
+        self.A = [csr_arrays(L.A) for L in lv[:-1]]
+        self.R = [csr_arrays(L.R) for L in lv[:-1]]
+        self.P = [csr_arrays(L.P) for L in lv[:-1]]
+        self.ops = [products(n) for n in self.n]
         self.x = [None] + [np.empty(n) for n in self.n[1:]]
         self.b = [None] + [np.empty(n) for n in self.n[1:]]
         self.r = [np.empty(n) for n in self.n[:-1]]

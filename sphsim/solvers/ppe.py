@@ -331,6 +331,8 @@ class PressureSolver:
 
         from pyamg.multilevel import MultilevelSolver
         from pyamg.relaxation.smoothing import change_smoothers
+
+        from .galerkin import galerkin_product
         t0 = time.perf_counter()
         levels = []
         Ak = A
@@ -338,7 +340,10 @@ class PressureSolver:
             lv = MultilevelSolver.Level()
             lv.A, lv.P, lv.R = Ak, old.P, old.R
             levels.append(lv)
-            Ak = (old.R @ Ak @ old.P).tocsr()
+            if old.R.format == old.P.format == Ak.format == "csr":
+                Ak = galerkin_product(old.R, Ak, old.P)
+            else:
+                Ak = (old.R @ Ak @ old.P).tocsr()
         lv = MultilevelSolver.Level()
         lv.A = Ak
         levels.append(lv)
@@ -367,18 +372,12 @@ class PressureSolver:
     def _cg(self, A, b, x0, M, maxiter):
         import time
 
-        import scipy.sparse.linalg as spla
-        its = [0]
-
-        def count(_):
-            its[0] += 1
-
+        from .cg import cg
         t0 = time.perf_counter()
-        x, info = spla.cg(A, b, x0=x0, rtol=self.rtol, atol=0.0, maxiter=maxiter, M=M,
-                          callback=count)
+        x, info, its = cg(A, b, x0, M, self.rtol, maxiter)
         self.last_solve = time.perf_counter() - t0
         self.stats["solve_time"] += self.last_solve
-        return x, info, its[0]
+        return x, info, its
 
     def solve(self, A, b, x0):
         """x with A x = b to the relative tolerance; raises SolveFailed."""

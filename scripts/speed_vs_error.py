@@ -215,6 +215,21 @@ NOTES = [  # what the rows' dates alone do not say; kept here so a re-run keeps 
     "against 677) and 0.01 (1414 against 1476; per step 119.0 against 151.7 ms). Before it (session 15, 03:19-03:29 UTC): ISPH dam_break 0.04 "
     "6.08, 0.02 28.25, 0.01 223.88 s per simulated second; wave_tank 0.04 1.43, 0.02 6.30, "
     "0.01 34.97.",
+    "Session 17 (2026-12-14 07:15 - 08:38 UTC; bench 108.7 steps/s at 07:15, faster than in "
+    "session 16): the WCSPH rows of dam_break and wave_tank at 07:15-08:15 (`--only dam_break "
+    "--scheme wcsph`, `--only wave_tank --scheme wcsph --dx 0.02 0.01 --again`), then the ISPH "
+    "rows of both at 08:32-08:38 (`--only dam_break wave_tank --scheme isph --again`) with the "
+    "session's solver changes (isph_profile.md and amg.md, session 17: the pair list's fill, "
+    "the compiled V-cycle, the refresh's products and CG's matrix products on both threads, a "
+    "refresh only when the stale hierarchy's extra iterations add up to a refresh's cost). The "
+    "dam break repeats session 16's results to the bit (same steps and errors); the wave tank, "
+    "refreshed 6 times where it was refreshed 29 times in 30 steps, changes at the CG "
+    "tolerance: first gauge -1.9% against -2.4% at dx 0.01 (decay 5.8 against 5.5%/L), the same "
+    "at 0.04 and 0.02. The ISPH rows run with the code of 6b7892d (before the threaded "
+    "products) at 07:32-07:42: dam_break 0.04 4.24, 0.02 20.18, 0.01 148.14; wave_tank 0.04 "
+    "0.74, 0.02 3.49, 0.01 21.01 s per simulated second. ISPH against WCSPH, rows of this "
+    "session (ISPH at dx 0.01 23 and 56 minutes after WCSPH): dam_break 1.55x (0.04), 1.43x "
+    "(0.02), 1.50x (0.01); wave_tank 10.5x (0.02), 10.6x (0.01).",
 ]
 
 

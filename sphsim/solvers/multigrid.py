@@ -18,36 +18,31 @@ PARALLEL_ROWS = 4000
 """Levels with at least this many rows run their products on all threads."""
 
 
-@nb.njit(cache=True)
-def _gs_forward(Ap, Aj, Ax, x, b):
-    """One forward Gauss-Seidel sweep, as pyamg's gauss_seidel(sweep='forward')."""
-    for i in range(x.size):
-        rsum = 0.0
-        diag = 0.0
-        for k in range(Ap[i], Ap[i + 1]):
-            j = Aj[k]
-            if j == i:
-                diag = Ax[k]
-            else:
-                rsum += Ax[k] * x[j]
-        if diag != 0.0:
-            x[i] = (b[i] - rsum) / diag
+def _make_sweep(forward: bool):
+    """One Gauss-Seidel sweep, as pyamg's gauss_seidel(sweep='forward' or 'backward'); the
+    direction is fixed at compile time (a run-time step cost the cycle 2%)."""
+
+    @nb.njit(cache=True)
+    def sweep(Ap, Aj, Ax, x, b):
+        n = x.size
+        for t in range(n):
+            i = t if forward else n - 1 - t
+            rsum = 0.0
+            diag = 0.0
+            for k in range(Ap[i], Ap[i + 1]):
+                j = Aj[k]
+                if j == i:
+                    diag = Ax[k]
+                else:
+                    rsum += Ax[k] * x[j]
+            if diag != 0.0:
+                x[i] = (b[i] - rsum) / diag
+
+    return sweep
 
 
-@nb.njit(cache=True)
-def _gs_backward(Ap, Aj, Ax, x, b):
-    """One backward Gauss-Seidel sweep, as pyamg's gauss_seidel(sweep='backward')."""
-    for i in range(x.size - 1, -1, -1):
-        rsum = 0.0
-        diag = 0.0
-        for k in range(Ap[i], Ap[i + 1]):
-            j = Aj[k]
-            if j == i:
-                diag = Ax[k]
-            else:
-                rsum += Ax[k] * x[j]
-        if diag != 0.0:
-            x[i] = (b[i] - rsum) / diag
+_gs_forward = _make_sweep(True)
+_gs_backward = _make_sweep(False)
 
 
 def _make_products(parallel: bool):

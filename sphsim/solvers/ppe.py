@@ -250,7 +250,7 @@ class PressureSolver:
     step (the system changes slowly and its numbering is fixed), its coarse matrices
     recomputed from a new system (`refresh`, see `_refresh`), once a solve has taken more
     iterations than the one right after the last rebuild (still water never does), whenever
-    the iterations a stale hierarchy costs outweigh the refresh's time (`_refresh_due`), and
+    the extra CG iterations of the stale hierarchy reach a refresh's cost (`_refresh_due`), and
     rebuilt (a hierarchy not refreshed yet gets a refresh first), with
     `rebuild: iterations` (default), when the count grows past `rebuild_factor` times the
     count after the last rebuild (and by more than 4); with `rebuild: cost`, once the time

@@ -45,6 +45,15 @@ _gs_forward = _make_sweep(True)
 _gs_backward = _make_sweep(False)
 
 
+@nb.njit(cache=True, inline="always")
+def _row_dot(Mp, Mj, Mx, v, i):
+    """Row i of M times v, summed in the row's order from 0 (as scipy's csr_matvec)."""
+    s = 0.0
+    for k in range(Mp[i], Mp[i + 1]):
+        s += Mx[k] * v[Mj[k]]
+    return s
+
+
 def _make_products(parallel: bool):
     rows = nb.prange if parallel else range
 
@@ -52,28 +61,19 @@ def _make_products(parallel: bool):
     def residual(Ap, Aj, Ax, x, b, r):
         """r = b - A x."""
         for i in rows(r.size):
-            s = 0.0
-            for k in range(Ap[i], Ap[i + 1]):
-                s += Ax[k] * x[Aj[k]]
-            r[i] = b[i] - s
+            r[i] = b[i] - _row_dot(Ap, Aj, Ax, x, i)
 
     @nb.njit(cache=True, parallel=parallel)
     def matvec(Mp, Mj, Mx, v, out):
         """out = M v."""
         for i in rows(out.size):
-            s = 0.0
-            for k in range(Mp[i], Mp[i + 1]):
-                s += Mx[k] * v[Mj[k]]
-            out[i] = s
+            out[i] = _row_dot(Mp, Mj, Mx, v, i)
 
     @nb.njit(cache=True, parallel=parallel)
     def add_matvec(Mp, Mj, Mx, v, out):
         """out += M v."""
         for i in rows(out.size):
-            s = 0.0
-            for k in range(Mp[i], Mp[i + 1]):
-                s += Mx[k] * v[Mj[k]]
-            out[i] += s
+            out[i] += _row_dot(Mp, Mj, Mx, v, i)
 
     return residual, matvec, add_matvec
 

@@ -7,7 +7,9 @@ water beyond the last of the grid, a damping layer one wave length long; the run
 the layer could reach the last gauge of the grid (the reflection pair is fitted over those). H = min(0.05 m, 0.04 L) (H/L at most 0.04, below the steep-wave range).
 One table of first-gauge height error, decay per wave length, reflection and cost against kh:
 docs/validation/wave_sweep.{md,csv,json}. Runs one after another (resumable: done points are
-kept in the JSON unless --again).
+kept in the JSON unless --again, and a run cut short that left a checkpoint, its result file
+in --work, is continued with `sphsim run --resume`, so a point longer than a session runs in
+pieces).
 
 Usage: python scripts/wave_sweep.py [--kh 3.0 1.6 1.2] [--dx 0.01] [--scheme isph] [--again]
        [--second-order]   (Madsen's 1971 second-order stroke, wavemaker.second_order; its own rows)
@@ -84,20 +86,28 @@ def main(argv=None):
         tag = "_madsen" if a.second_order else ""
         out = str(work / f"kh{kh:g}_{a.scheme}_{a.dx:g}{tag}.nc")
         sets = overrides(kh, a.dx, a.scheme, out, a.second_order)
+        resume = not a.again and resumable(out)
         cmd = [sys.executable, "-m", "sphsim.cli", "run", str(ROOT / "cases" / "wave_tank.yaml"),
-               "--overwrite", "--quiet"] + [x for s in sets for x in ("--set", s)]
-        print(f"running kh = {kh:g} ({a.scheme}, dx = {a.dx:g})", flush=True)
+               "--resume" if resume else "--overwrite", "--quiet"] + [
+                   x for s in sets for x in ("--set", s)]
+        print(f"{'resuming' if resume else 'running'} kh = {kh:g} ({a.scheme}, dx = {a.dx:g})",
+              flush=True)
         t0 = time.perf_counter()
         p = subprocess.run(cmd, capture_output=True, text=True)
         wall = time.perf_counter() - t0
         if p.returncode != 0:
             print(f"  failed: {p.stderr[-1500:]}", flush=True)
             continue
+        extra = {}
+        if resume:  # the loop's time summed over the pieces, from the result's series
+            extra = {"note": f"resumed from a checkpoint; {wall:.0f} s in the last piece, "
+                             "wall = the run's loop time over all its pieces (series wall_time)"}
+            wall = loop_wall(out)
         row = analyse(out, {"kh": kh, "dx": a.dx, "scheme": a.scheme,
                             "second_order": a.second_order, "wall_s": wall,
                             "measured": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
                             "command": "python scripts/wave_sweep.py " + " ".join(argv),
-                            "file": out})
+                            "file": out, **extra})
         for ln in p.stdout.splitlines() + p.stderr.splitlines():
             if "particle-steps/s" in ln and "steps in" in ln:
                 row["run_line"] = ln.strip()
@@ -109,6 +119,33 @@ def main(argv=None):
               f"{100 * row['decay_per_wavelength']:.1f}%/L, K_r {row['K_r']:.3f}, "
               f"{wall:.0f} s", flush=True)
     return 0
+
+
+def resumable(out: str) -> bool:
+    """Whether `out` is a run cut short (a session's end, a crash) that left a checkpoint: the
+    sweep then continues it with `sphsim run --resume` (the same steps as one piece) instead
+    of starting again, so a point longer than a session is run in pieces."""
+    from sphsim.output import checkpoint_path
+    from sphsim.post.result import open_result
+    if not (Path(out).exists() and checkpoint_path(out).exists()):
+        return False
+    try:
+        r = open_result(out)
+    except Exception:
+        return False
+    status = r.status
+    r.close()
+    return status != "finished" and not status.startswith("failed")
+
+
+def loop_wall(out: str) -> float:
+    """The run's wall time summed over its pieces (the series' wall_time, carried across a
+    resume by the checkpoint)."""
+    from sphsim.post.result import open_result
+    r = open_result(out)
+    w = float(r.series["wall_time"].values[-1])
+    r.close()
+    return w
 
 
 def _key(r: dict) -> tuple:

@@ -3,7 +3,8 @@
 # table of first-gauge height error, decay per wave length and reflection against kh
 # (docs/validation/wave_sweep.md, .csv, .json). The tank, gauges and damping layer are sized
 # from each kh's wave length (scripts/wave_sweep.py). Resumable: a point already in the table
-# is skipped unless --again is given.
+# is skipped unless --again is given, and a point cut short (a session's end, a crash) that left
+# a checkpoint is continued from it with `sphsim run --resume`.
 # Usage: [SCHEME=isph] [DX=0.01] scripts/wave_sweep.sh [kh ...]   e.g. scripts/wave_sweep.sh 3.0 1.6 1.2
 # Cost (ISPH, dx = 0.01, 2 threads): about 10 min at kh = 3, 20 min at 1.6, 30 min at 1.2;
 # WCSPH takes about twice ISPH's wall time at dx = 0.01 (docs/validation/speed_vs_error.md).

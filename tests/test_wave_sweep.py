@@ -40,3 +40,29 @@ def test_sweep_tank_is_sized_from_the_wave_length(kh, tmp_path):
     cg = float(group_speed(wm.omega, 0.5))
     arrive = wm.ramp_time + (g[8] - wm.x) / cg + 2 * wm.period
     assert case.solver.end_time > arrive
+
+
+def test_sweep_resumes_only_a_run_cut_short(tmp_path):
+    """A point whose run was killed (status still 'running', a checkpoint beside it) is
+    continued with --resume; a finished or failed one, or one without a checkpoint, is not."""
+    import netCDF4
+
+    from sphsim.output import checkpoint_path
+    from sphsim.simulation import Simulation
+    sweep = _sweep()
+    out = tmp_path / "r.nc"
+    assert not sweep.resumable(str(out))
+    case = load_case(CASES / "dam_break.yaml", [f"output.path={out}", "solver.dx=0.04",
+                                                "solver.end_time=0.02",
+                                                "output.snapshot_interval=0.01"])
+    Simulation(case).run()
+    assert not sweep.resumable(str(out))  # finished
+    for status, expect in (("running", True), ("failed: NaN in the velocity", False)):
+        with netCDF4.Dataset(out, "a") as ds:
+            ds.status = status
+        assert sweep.resumable(str(out)) is expect, status
+    with netCDF4.Dataset(out, "a") as ds:
+        ds.status = "running"
+    checkpoint_path(out).unlink()
+    assert not sweep.resumable(str(out))
+    assert sweep.loop_wall(str(out)) > 0

@@ -10,14 +10,18 @@ import numpy as np
 from .particles import KIND_NAMES
 from .scene import build_scene
 
-# Measured with `sphsim bench` on the project's 2-core machine (WCSPH, quartic kernel,
-# dam break dx = 0.01): 4.2e6 particle-steps/s on 2 threads; see docs/validation/bench.txt.
-PARTICLE_STEPS_PER_SECOND = 4.0e6
-# ISPH (pressure solve included), measured with scripts/isph_vs_wcsph.py and full runs:
-# 1.1e5 to 3.4e5 particle-steps/s on the wave tank, dam break and still tank
-# (docs/validation/isph.md)
-ISPH_PARTICLE_STEPS_PER_SECOND = 1.5e5
+# Particle-steps per second on the project's 2-core machine, 2 threads, from the whole runs of
+# docs/validation/speed_vs_error.md (sessions 16-17, 2026-12-14: dam break at dx 0.01 m,
+# quartic kernel h = 1.3 dx, WCSPH 2.2e6, ISPH 2.4e5 with its pressure solve; the wave tank at
+# h = 1.7 dx: WCSPH 1.4e6, ISPH 2.2e5). The machine's speed drifts between sessions (1.7x
+# faster the day of docs/validation/bench.txt), so the figures are those of a slow day.
+PARTICLE_STEPS_PER_SECOND = 2.2e6
+ISPH_PARTICLE_STEPS_PER_SECOND = 2.4e5
 BYTES_PER_PARTICLE = 17 * 8 + 3 * 8 + 64  # arrays + neighbour bins + sort scratch
+# ISPH at h = 1.3 dx: two pair lists a step (20 bytes a pair), the matrix and the AMG
+# hierarchy; 2,000-2,800 bytes a particle at the margin (docs/validation/scaling.md), growing
+# with the neighbour count (1,580 MB resident at 306,000 particles, h = 1.7 dx, wave tank)
+ISPH_BYTES_PER_PARTICLE = 2800
 BASE_MEMORY = 250e6  # Python, numba, netCDF libraries
 
 
@@ -36,7 +40,7 @@ class Estimate:
     snapshots: int
     output_bytes: float
     notes: list
-
+    rate_note: str = ""
 
     def format(self) -> str:
         lines = ["# estimate"]
@@ -50,8 +54,7 @@ class Estimate:
         lines.append(f"memory: about {self.memory / 1e6:.0f} MB")
         lines.append(f"output: {self.snapshots} snapshots, about {self.output_bytes / 1e6:.1f} MB")
         lines.append(f"run time: about {_hms(self.seconds)} on 2 cores (at "
-                     f"{self.rate:.2g} particle-steps/s for h = 1.3 dx, scaled "
-                     "by (1.3 dx / h)^2)")
+                     f"{self.rate:.2g} particle-steps/s{self.rate_note})")
         return "\n".join(lines)
 
 
@@ -117,9 +120,17 @@ def estimate(case) -> Estimate:
         x1 = x0 + direction * length
         notes.append(f"damping layer: x from {min(x0, x1):.4g} to {max(x0, x1):.4g} m, "
                      f"r_max = {r:g} 1/s")
-    # the pair loops' cost grows with the neighbour count, (h / dx)^2
-    base = ISPH_PARTICLE_STEPS_PER_SECOND if so.scheme == "isph" else PARTICLE_STEPS_PER_SECOND
-    rate = base * (1.3 / so.h_factor) ** 2
+    # WCSPH's pair loops grow with the neighbour count, (h / dx)^2; ISPH's step did not (2.4e5
+    # at h = 1.3 dx on the dam break, 2.2e5 at 1.7 dx on the wave tank, where CG took 7
+    # iterations against 12)
+    if so.scheme == "isph":
+        base = rate = ISPH_PARTICLE_STEPS_PER_SECOND
+        per_particle = ISPH_BYTES_PER_PARTICLE * (so.h_factor / 1.3) ** 2
+    else:
+        base = PARTICLE_STEPS_PER_SECOND
+        per_particle = BYTES_PER_PARTICLE
+        rate = base * (1.3 / so.h_factor) ** 2
     return Estimate(counts, by_tag, dt_rest, dt_moving, steps,
-                    BASE_MEMORY + BYTES_PER_PARTICLE * n, n * steps / rate, base,
-                    case.c0, case.h, snaps, snaps * n * (6 * per + 1), notes)
+                    BASE_MEMORY + per_particle * n, n * steps / rate, base,
+                    case.c0, case.h, snaps, snaps * n * (6 * per + 1), notes,
+                    "" if so.scheme == "isph" else " for h = 1.3 dx, scaled by (1.3 dx / h)^2")

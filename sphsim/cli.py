@@ -112,15 +112,19 @@ def check(case: Path = typer.Argument(..., help="case YAML file"),
 @app.command()
 def postprocess(result: Path = typer.Argument(..., help="result .nc file"),
                 out: Optional[Path] = typer.Option(None, "--out", help="output folder "
-                                                   "(default: <result>_post)")):
-    """Compare a result with its reference (Martin & Moyce front, hydrostatic pressure).
+                                                   "(default: <result>_post)"),
+                window: Optional[Tuple[float, float]] = typer.Option(
+                    None, "--window", help="T0 T1 [s]: the analysis window of the wave gauges, "
+                    "the reflection pair and the sway fit, instead of the automatic one")):
+    """Compare a result with its reference (Martin & Moyce front, hydrostatic pressure, wave
+    gauges against linear theory, sway coefficients against potential flow).
 
-    Example: sphsim postprocess dam_break.nc
+    Example: sphsim postprocess wave_tank.nc --window 6 14
     """
     def body():
         from .post.run import postprocess as pp
 
-        s = pp(result, out)
+        s = pp(result, out, window)
         typer.echo(json.dumps({k: v for k, v in s.items() if k != "files"}, indent=2))
         for f in s["files"]:
             typer.echo(f"wrote {f}")

@@ -500,3 +500,39 @@ def test_isph_cfl_key_sets_the_velocity_limit_of_isph_only(tmp_path):
     assert dts["isph", True] == pytest.approx(0.4 * h / v, rel=1e-9)
     assert dts["wcsph", True] == dts["wcsph", False]
     assert load_case(CASES / "dam_break.yaml", ["solver.scheme=isph"]).solver.velocity_cfl == 0.4
+
+
+def test_amg_failure_falls_back_to_jacobi_cg(system, monkeypatch):
+    """When CG with a fresh AMG hierarchy does not converge, Jacobi-preconditioned CG (four
+    times the iterations) solves the system and the fallback is counted; when the AMG set-up
+    itself fails, Jacobi stands in for that solve (with a warning) and the next solve builds a
+    hierarchy again."""
+    import pyamg
+
+    import sphsim.solvers.ppe as ppe
+    s, parts, code = system
+    A, b = _assemble(s, parts, code, 0.0, -9810.0, np.zeros(parts.n))
+    ref = spla.spsolve(A.tocsc(), b)
+    scale = np.abs(ref).max()
+    # a V-cycle that returns NaN (a singular coarsest level): CG with it cannot converge
+    bad = spla.LinearOperator(A.shape, matvec=lambda r: np.full_like(r, np.nan), dtype=float)
+    with monkeypatch.context() as mp:
+        mp.setattr(ppe, "vcycle", lambda ml: bad)
+        ps = _pressure_solver("solver.isph.amg=ruge_stuben")
+        x = ps.solve(A, b, np.zeros(parts.n))
+    assert ps.stats["fallbacks"] == 1 and ps.stats["rebuilds"] == 1
+    assert np.abs(x - ref).max() < 1e-4 * scale
+    assert ps.M is None  # the next solve builds a new hierarchy
+
+    def broken(*a, **k):
+        raise ValueError("coarse level empty")
+    ps = _pressure_solver("solver.isph.amg=ruge_stuben")
+    with monkeypatch.context() as mp:
+        mp.setattr(pyamg, "ruge_stuben_solver", broken)
+        with pytest.warns(RuntimeWarning, match="AMG set-up failed"):
+            x = ps.solve(A, b, np.zeros(parts.n))
+    assert ps.stats["fallbacks"] == 1 and ps.ml is None and ps.setup_failed
+    assert np.abs(x - ref).max() < 1e-4 * scale
+    x = ps.solve(A, b, x)  # pyamg works again: a hierarchy is built
+    assert ps.ml is not None and not ps.setup_failed and ps.stats["rebuilds"] == 2
+    assert ps.stats["fallbacks"] == 1

@@ -1,5 +1,5 @@
-"""Kernel gradient renormalisation: gradients of linear fields exact to round-off in the bulk,
-next to walls and at the free surface."""
+"""Kernel gradient renormalisation (Bonet & Lok 1999): gradients and divergences of linear
+fields exact to round-off in the bulk, next to walls and at the free surface."""
 
 import numpy as np
 import pytest
@@ -8,7 +8,7 @@ from sphsim.config import case_from_text
 from sphsim.neighbours import bin_particles, pair_list
 from sphsim.particles import FLUID
 from sphsim.scene import build_scene
-from sphsim.terms.renormalisation import gradient, renormalisation
+from sphsim.terms.renormalisation import divergence, gradient, renormalisation
 
 CASE = """
 domain: {length: 1.0, height: 0.8}
@@ -44,3 +44,10 @@ def test_linear_gradient_exact(kernel, jitter):
     np.testing.assert_allclose(gy[fl], -5.0, atol=1e-9)
     surface = fl & (p.y > 0.5 - 0.02)
     assert surface.sum() >= 45
+    # the velocity divergence of the projection, on a linear field with shear: div = 3 - 7
+    fu = 1.0 + 3.0 * p.x + 2.0 * p.y
+    fv = -4.0 + 1.0 * p.x - 7.0 * p.y
+    div = np.empty(p.n)
+    divergence(p.x, p.y, p.m, p.rho, p.kind, fu, fv, L, pr.start, pr.j, pr.f, div)
+    np.testing.assert_allclose(div[fl], -4.0, atol=1e-9)
+    assert np.all(div[~fl] == 0.0)

@@ -22,7 +22,7 @@ SHORT_TANK = ["solver.dx=0.025", "solver.end_time=5.0", "domain.length=3.0", "fl
 def tank(tmp_path_factory):
     out = tmp_path_factory.mktemp("wt") / "wt.nc"
     case = load_case(CASES / "wave_tank.yaml", [
-        f"output.path={out}", *SHORT_TANK, "probes.gauges=[1.05,1.3]",
+        f"output.path={out}", *SHORT_TANK, "probes.gauges=[1.05,1.3,2.9]",
         "probes.points=[[1.05,0.3]]", "output.snapshot_interval=1.0"])
     res = Simulation(case).run()
     assert res.status == "finished"
@@ -54,6 +54,33 @@ def test_postprocess_tables(tank):
     assert abs(g["T_zero_crossing"] - 1.0) < 0.05
     p = wa["probes"][0]
     assert abs(p["p_error"]) < 0.3 and abs(p["u_error"]) < 0.3, p
+    # the crest's arrival against linear theory's k (x - x_paddle): within 0.2 rad (T / 31;
+    # 0.0004 and 0.033 rad at the two gauges when written)
+    free = [q for q in wa["gauges"] if q["x"] < 1.8]  # the third is in the damping layer
+    assert len(free) == 2 and all(abs(q["phase_error"]) < 0.2 for q in free), free
+
+
+def test_postprocess_cli_window_and_tables(tank, tmp_path):
+    """`sphsim postprocess --window` fits the given window (gauges.csv with the phase error,
+    probes.csv against theory); a window that is not t0 < t1 is refused by name, exit 2."""
+    import csv
+
+    from typer.testing import CliRunner
+
+    from sphsim.cli import app
+    case, r = tank
+    out = tmp_path / "post"
+    res = CliRunner().invoke(app, ["postprocess", str(case.output.path), "--out", str(out),
+                                   "--window", "3", "5"])
+    assert res.exit_code == 0, res.output
+    rows = list(csv.DictReader(open(out / "gauges.csv")))
+    assert float(rows[0]["t0"]) == 3.0 and float(rows[0]["t1"]) == 5.0
+    assert abs(float(rows[0]["phase_error"])) < 0.2
+    probes = list(csv.DictReader(open(out / "probes.csv")))
+    assert abs(float(probes[0]["u_error"])) < 0.3
+    bad = CliRunner().invoke(app, ["postprocess", str(case.output.path), "--out", str(out),
+                                   "--window", "5", "3"])
+    assert bad.exit_code == 2 and "--window" in bad.output, bad.output
 
 
 def _seed_kernel_height(tmp_path, split: bool) -> float:
@@ -84,3 +111,20 @@ def test_hydrostatic_split_keeps_the_seed_kernels_waves(tmp_path):
     with_split = _seed_kernel_height(tmp_path, True)
     assert 0.7 < with_split < 1.1, with_split  # measured 0.78 (dx 0.025, 3 m tank)
     assert without < 0.6, without  # measured 0.49
+
+
+
+def test_damping_layer_absorbs_the_wave_that_enters_it(tank):
+    """The layer (x from 1.8 m to the wall at 3 m) takes the wave out: 0.1 m from the wall, once
+    the wave has run in (t = 4-5 s), the first-harmonic height is a fifth of the incident one
+    at 1.3 m (0.0106 against 0.0478 m when written), where with the layer switched off
+    (`damping.r_max=1e-9`) the wall's standing wave reads 0.0586 against 0.0539 m."""
+    case, r = tank
+    s = r.series
+    t = s["time"].values
+    heights = []
+    for j, t0 in ((1, 3.0), (2, 4.0)):
+        m = t >= t0
+        _, a, b, _ = harmonic_fit(t[m], s[f"eta_{j}"].values[m], 2 * math.pi)
+        heights.append(2 * math.hypot(a[0], b[0]))
+    assert heights[1] < 0.4 * heights[0], heights

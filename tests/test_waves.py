@@ -127,3 +127,44 @@ def test_left_wall_with_wavemaker_is_refused():
     from sphsim.errors import CaseError
     with pytest.raises(CaseError, match="replaces the left wall"):
         case_from_text(WT.replace("walls: [right, bottom]", "walls: [left, right, bottom]"))
+
+
+def test_reflection_two_gauge_method_on_a_synthetic_standing_wave():
+    """Goda & Suzuki (1976): an incident wave a cos(kx - wt) and a reflected one
+    K_r a cos(kx + wt + phi), recorded at two gauges L/4 apart and fitted harmonic by
+    harmonic, give back K_r and both amplitudes; with noise at 2% of a, K_r within 0.01;
+    gauges L/2 apart (a singular system) give NaN, not a number."""
+    from sphsim.post.waves import harmonic_fit, reflection
+    omega = 2 * math.pi
+    k = float(theory.wavenumber(omega, 0.5))
+    L = 2 * math.pi / k
+    a, Kr, phi = 0.025, 0.08, 0.7
+    t = np.arange(0.0, 6.0, 0.01)
+    rng = np.random.default_rng(3)
+    for noise, tol in ((0.0, 1e-9), (0.02, 0.01)):
+        xs = [4.0, 4.0 + 0.25 * L]
+        Z = []
+        for x in xs:
+            eta = a * np.cos(k * x - omega * t) + Kr * a * np.cos(k * x + omega * t + phi)
+            eta += noise * a * rng.standard_normal(t.size)
+            _, A, B, _ = harmonic_fit(t, eta, omega)
+            Z.append(complex(A[0], B[0]))
+        K, I, R = reflection(xs, Z, k)
+        assert K == pytest.approx(Kr, abs=tol)
+        assert I == pytest.approx(a, rel=max(tol, 1e-9) * 10)
+        assert R == pytest.approx(Kr * a, abs=tol * a * 2)
+    K, _, _ = reflection([4.0, 4.0 + 0.5 * L], [1 + 0j, -1 + 0j], k)
+    assert math.isnan(K)
+
+
+def test_stroke_given_directly_is_used_as_is():
+    """A case that gives the stroke S rather than the wave height: the paddle moves S / 2 and
+    `sphsim check` reports the Biesel height it should make."""
+    case = case_from_text(WT.replace("wave_height: 0.05", "stroke: 0.04"))
+    wm = build_scene(case).wavemaker
+    assert wm.S == pytest.approx(0.04, rel=1e-12)
+    k = theory.wavenumber(2 * math.pi, 0.5)
+    assert wm.H == pytest.approx(0.04 * theory.biesel_piston(k * 0.5), rel=1e-12)
+    d, _, _ = wm.kinematics()(3.25)  # after the ramp, at a crest of sin
+    assert d[0] == pytest.approx(0.02, rel=1e-12)
+    assert "stroke" in wm.describe().lower()

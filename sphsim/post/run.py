@@ -6,13 +6,18 @@ import csv
 import json
 from pathlib import Path
 
+from ..errors import CaseError
 from .dam_break import front_comparison, plot_front
 from .hydrostatic import hydrostatic_comparison
 from .result import open_result
 from .waves import plot_gauges, wave_analysis
 
 
-def postprocess(path, outdir=None) -> dict:
+def postprocess(path, outdir=None, window=None) -> dict:
+    """The comparisons of result `path` into `outdir`; `window` (t0, t1) [s] replaces the
+    automatic steady window of the wave gauges, the reflection pair and the sway fit."""
+    if window is not None and not (window[1] > window[0] >= 0.0):
+        raise CaseError(f"--window {window[0]:g} {window[1]:g}: needs 0 <= t0 < t1")
     res = open_result(path)
     try:
         out = Path(outdir) if outdir else Path(str(path).removesuffix(".nc") + "_post")
@@ -42,14 +47,22 @@ def postprocess(path, outdir=None) -> dict:
             summary["hydrostatic"] = h
             summary["files"].append(str(out / "hydrostatic.json"))
         if res.case.wavemaker is not None:
-            wa = wave_analysis(res)
+            wa = wave_analysis(res, window)
             keys = ["gauge", "x", "H1", "H_theory", "H_error", "H2", "H3", "mean_level", "phase",
-                    "phase_theory", "H_zero_crossing", "T_zero_crossing", "t0", "t1", "window_ok"]
+                    "phase_theory", "phase_error", "H_zero_crossing", "T_zero_crossing", "t0", "t1", "window_ok"]
             with open(out / "gauges.csv", "w", newline="") as f:
                 w = csv.writer(f)
                 w.writerow(keys)
                 for r in wa["gauges"]:
                     w.writerow([r.get(k, "") for k in keys])
+            if wa["probes"]:
+                pkeys = list(wa["probes"][0])
+                with open(out / "probes.csv", "w", newline="") as f:
+                    w = csv.writer(f)
+                    w.writerow(pkeys)
+                    for r in wa["probes"]:
+                        w.writerow([r.get(k, "") for k in pkeys])
+                summary["files"].append(str(out / "probes.csv"))
             (out / "waves.json").write_text(json.dumps(wa, indent=2))
             plot_gauges(res, wa, out / "gauges_vs_theory.png")
             summary["waves"] = {k: wa.get(k) for k in ("H_over_dx", "first_gauge",
@@ -58,7 +71,7 @@ def postprocess(path, outdir=None) -> dict:
                                                         "gauges_vs_theory.png")]
         if any(b.motion.type == "sinusoidal" for b in res.case.boundaries):
             from .coefficients import sway_analysis
-            sw = sway_analysis(res)
+            sw = sway_analysis(res, window)
             if sw:
                 (out / "sway.json").write_text(json.dumps(sw, indent=2))
                 summary["sway"] = [{k: r[k] for k in ("body", "omega_prime", "a_prime",

@@ -3,7 +3,9 @@
 Per gauge, over a steady window (after the ramped wave front has passed and before waves
 reflected at the damping layer could return, both carried at the group speed):
     eta(t) = a0 + sum_n (a_n cos n omega t + b_n sin n omega t),  n = 1..3 (least squares),
-so H1 = 2 |a1 + i b1| is the first-harmonic height, the phase is arg(a1 + i b1), a0 the mean
+so H1 = 2 |a1 + i b1| is the first-harmonic height, the phase is arg(a1 + i b1) (linear theory's
+k (x - x_paddle) for eta = H/2 cos(k (x - x_paddle) - omega t); phase_error is the difference,
+in (-pi, pi]: positive when the simulated wave lags theory's), a0 the mean
 level and H2, H3 the higher harmonics; the zero-up-crossing mean height and period are given too.
 Reflection: incident and reflected first-harmonic amplitudes from the gauges of the last two
 wave lengths before the damping layer by least squares on Z_j = I e^{i k x_j} + R e^{-i k x_j}
@@ -67,14 +69,15 @@ def wave_analysis(res, window=None) -> dict:
     rows = []
     t_end = float(t[-1])
     for j, xg in enumerate(gauges):
-        if window is not None:
-            t0, t1 = window
+        if window is not None:  # the user's window as given; 'ok' when it spans two periods
+            t0, t1 = float(window[0]), min(float(window[1]), t_end)
+            contaminated = t1 - t0 < 2 * T
         else:
             t0 = wm.ramp_time + (xg - wm.x) / cg + 2 * T
             t1 = min(t_end, (2 * x_end - xg - wm.x) / cg)
-        contaminated = t1 - t0 < 2 * T
-        if contaminated:
-            t0, t1 = max(t_end - 3 * T, 0.0), t_end
+            contaminated = t1 - t0 < 2 * T
+            if contaminated:
+                t0, t1 = max(t_end - 3 * T, 0.0), t_end
         m = (t >= t0) & (t <= t1) & np.isfinite(ser[f"eta_{j}"].values)
         row = {"gauge": j, "x": xg, "t0": float(t0), "t1": float(t1),
                "window_ok": bool(not contaminated), "samples": int(m.sum())}
@@ -92,6 +95,7 @@ def wave_analysis(res, window=None) -> dict:
             Z_re=float(a[0]), Z_im=float(b[0]), H_zero_crossing=Hz, T_zero_crossing=Tz,
             fit_rms=rms, H_theory=wm.H, H_error=(H1 - wm.H) / wm.H,
             phase_theory=float(math.remainder(k * (xg - wm.x), 2 * math.pi)))
+        row["phase_error"] = float(math.remainder(row["phase"] - row["phase_theory"], 2 * math.pi))
         rows.append(row)
     ok = [r for r in rows if np.isfinite(r.get("H1", np.nan)) and r["x"] < x_end]
     out = {"case": case.name, "dx": case.solver.dx, "H_over_dx": wm.H / case.solver.dx,

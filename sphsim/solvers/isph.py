@@ -87,6 +87,9 @@ SERIES = {"ppe_iterations": ("1", "CG iterations of the last pressure solve"),
           "ppe_rebuilds": ("1", "AMG hierarchies built so far"),
           "ppe_refreshes": ("1", "Galerkin refreshes of the AMG hierarchy so far (coarse "
                                  "matrices recomputed, interpolation kept)"),
+          "ppe_fallbacks": ("1", "pressure solves so far that fell back to Jacobi-"
+                                 "preconditioned CG (the AMG set-up failed, or CG with a fresh "
+                                 "hierarchy did not converge)"),
           "surface_particles": ("1", "fluid particles flagged as free surface (Dirichlet)"),
           "particles_reflected": ("1", "fluid particles put back out of a wall so far "
                                        "(terms/reflection.py)")}
@@ -371,6 +374,7 @@ class ISPH:
         return {"ppe_iterations": float(st["iterations"]), "ppe_residual": st["residual"],
                 "ppe_setup_time": st["setup_time"], "ppe_solve_time": st["solve_time"],
                 "ppe_rebuilds": float(st["rebuilds"]), "ppe_refreshes": float(st["refreshes"]),
+                "ppe_fallbacks": float(st["fallbacks"]),
                 "surface_particles": float(self.n_surface),
                 "particles_reflected": float(self.n_reflected)}
 

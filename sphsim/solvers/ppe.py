@@ -11,6 +11,8 @@ the right-hand side (their value times A_ij), not written as identity rows.
 
 from __future__ import annotations
 
+import warnings
+
 import numba as nb
 import numpy as np
 import scipy.sparse as sp
@@ -289,6 +291,8 @@ class PressureSolver:
         self.ml = None
         self.refreshed = None
         self.M = None
+        self.setup_failed = False
+        self.setup_error = None
         self.base = None
         self.age = 0
         self.last_setup = 0.0
@@ -303,19 +307,29 @@ class PressureSolver:
         import pyamg
         t0 = time.perf_counter()
         ml = None
-        if self.kind == "smoothed_aggregation":
-            ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=100,
-                                                   **SMOOTHING)
-            M = vcycle(ml)
-        elif self.kind == "ruge_stuben":
-            ml = pyamg.ruge_stuben_solver(A, max_coarse=100, **SMOOTHING)
-            M = vcycle(ml)
-        else:
-            M = _jacobi(A)
+        try:
+            if self.kind == "smoothed_aggregation":
+                ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=100,
+                                                       **SMOOTHING)
+                M = vcycle(ml)
+            elif self.kind == "ruge_stuben":
+                ml = pyamg.ruge_stuben_solver(A, max_coarse=100, **SMOOTHING)
+                M = vcycle(ml)
+            else:
+                M = _jacobi(A)
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError, IndexError) as e:
+            # the set-up itself failed (a coarse level singular or empty on a fragmented
+            # surface): Jacobi for this solve, a new hierarchy tried at the next
+            ml, M = None, _jacobi(A)
+            self.stats["fallbacks"] += 1
+            self.setup_error = f"{type(e).__name__}: {e}"
+            warnings.warn(f"AMG set-up failed ({self.setup_error}); Jacobi-preconditioned CG "
+                          "for this solve", RuntimeWarning, stacklevel=2)
         self.last_setup = time.perf_counter() - t0
         self.stats["setup_time"] += self.last_setup
         self.stats["rebuilds"] += 1
         self.ml, self.M, self.base, self.age, self.excess = ml, M, None, 0, 0.0
+        self.setup_failed = ml is None and self.kind != "none"
 
     def _refresh(self, A):
         """Galerkin refresh: the kept hierarchy's interpolation P and restriction R = P^T with
@@ -383,8 +397,8 @@ class PressureSolver:
         """x with A x = b to the relative tolerance; raises SolveFailed."""
         st = self.stats
         refreshed = False
-        if self.M is None or self.age >= self.every or self.ml is not None and \
-                self.ml.levels[0].A.shape != A.shape:
+        if self.M is None or self.age >= self.every or self.setup_failed or \
+                self.ml is not None and self.ml.levels[0].A.shape != A.shape:
             self._build(A)
         elif self.refresh and self.ml is not None and self.slowed and self._refresh_due():
             self._refresh(A)

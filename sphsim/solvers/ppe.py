@@ -261,7 +261,8 @@ class PressureSolver:
     `rebuild_every` solves. Warm start from the previous pressure. When CG fails with a fresh
     hierarchy, Jacobi-preconditioned CG is tried with four times the iterations (AMG
     hierarchies are fragile when the free surface fragments); when that fails too,
-    `SolveFailed` says what happened.
+    `SolveFailed` says what happened. When the set-up itself raises, Jacobi stands in for
+    that solve (a warning, counted in `fallbacks`) and the next solve builds again.
 
     Smoothing: one forward Gauss-Seidel sweep before the coarse correction and one backward
     sweep after it. With R = P^T (both pyamg solvers, symmetric A) and the backward sweep the

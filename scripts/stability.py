@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 import time
 from pathlib import Path
@@ -19,7 +20,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from sphsim.stability_suite import HARD_CASES, by_name, run_hard_case  # noqa: E402
+from sphsim.stability_suite import HARD_CASES, by_name, judge, run_hard_case  # noqa: E402
 
 DOC = ROOT / "docs" / "validation"
 
@@ -64,10 +65,17 @@ def wall_plot(outdir: Path, size: str, path: Path) -> bool:
     return True
 
 
-def write_md(rows, size, path, argv):
+def write_md(rows, size, path, argv, reassessed=None):
+    last = f"last call `python scripts/stability.py {' '.join(argv)}`"
+    if reassessed:  # keep the last run's call, say when the rows were judged again
+        old = path.read_text() if path.exists() else ""
+        m = re.search(r"last call `[^`]*`", old)
+        last = (m.group(0) if m else "") + (f"; every row re-judged from its result file "
+                                            f"with the current criteria at {reassessed} "
+                                            f"(`python scripts/stability.py {' '.join(argv)}`)")
     lines = ["# Stability on hard cases", "",
              f"Made by `python scripts/stability.py --size {size}` (rows added or re-run since "
-             f"with `--only NAME`; last call `python scripts/stability.py {' '.join(argv)}`) on "
+             f"with `--only NAME`; {last}) on "
              "the project's 2-core "
              "machine (cases in `sphsim/stability_suite.py`, criteria in "
              "`sphsim/post/stability.py`; `sphsim stability result.nc` checks one run).", "",
@@ -75,8 +83,9 @@ def write_md(rows, size, path, argv):
              "particles; no fluid particle more than dx/2 inside a wall, body or behind the "
              "piston in any snapshot; mass conserved to 1e-12 with a constant particle count; "
              "E - E0 - W <= 1% of M g d (W the work of the moving boundaries); dt above the "
-             "floor; for still water also the largest speed below 1% of sqrt(g d) and the "
-             "surface flat within dx/4. Expected outcomes: stable, refused at load (a clear "
+             "floor; for still water also the largest speed below 1% of sqrt(g d), the "
+             "surface flat within dx/4 and no two fluid particles closer than dx/2 (spacing, "
+             "added 2026-12-14). Expected outcomes: stable, refused at load (a clear "
              "message naming the key), or caught by the health check (diagnosis, output kept). "
              "Wall times are the cost of each check, not speed figures: rows may have shared "
              "the two cores with other runs (timings: speed_vs_error.md, scaling.md). Rows "
@@ -113,6 +122,9 @@ def main(argv=None):
     ap.add_argument("--out-dir", default=str(ROOT / "out" / "stability"))
     ap.add_argument("--doc", default=str(DOC / "stability.md"))
     ap.add_argument("--again", action="store_true")
+    ap.add_argument("--reassess", action="store_true",
+                    help="judge the stored rows again from their result files in --out-dir "
+                         "with the current criteria (after a criterion changed); run nothing")
     a = ap.parse_args(argv)
     outdir = Path(a.out_dir)
     outdir.mkdir(parents=True, exist_ok=True)
@@ -120,6 +132,20 @@ def main(argv=None):
     store = doc.with_suffix(".json")
     rows = json.loads(store.read_text()) if store.exists() else []
     rows = [r for r in rows if r["size"] == a.size]
+    if a.reassess:
+        when = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+        for r in rows:
+            out = outdir / f"{r['case']}_{r['scheme']}_{a.size}.nc"
+            if r.get("outcome") == "refused" or not out.exists():
+                continue
+            before = r.get("passed")
+            judge(by_name(r["case"]), r, out, caught=r.get("outcome") == "caught")
+            r["reassessed"] = when
+            print(f"{r['case']}/{r['scheme']}: {'pass' if r['passed'] else 'FAIL'}"
+                  + ("" if r["passed"] == before else " (changed)"), flush=True)
+        store.write_text(json.dumps(rows, indent=1, default=float))
+        write_md(rows, a.size, doc, argv, reassessed=when)
+        return 0
     done = {(r["case"], r["scheme"]) for r in rows}
     cases = [by_name(n) for n in a.only] if a.only else HARD_CASES
     for hc in cases:

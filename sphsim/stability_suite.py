@@ -155,8 +155,6 @@ def run_hard_case(hc: HardCase, scheme: str, size: str, outdir) -> dict:
     """Run one hard case with one scheme; returns outcome, criteria and cost."""
     from .config import load_case
     from .errors import CaseError
-    from .post.result import open_result
-    from .post.stability import assess
     from .simulation import Simulation
 
     out = Path(outdir) / f"{hc.name}_{scheme}_{size}.nc"
@@ -175,6 +173,19 @@ def run_hard_case(hc: HardCase, scheme: str, size: str, outdir) -> dict:
     row.update(particles=res.n_particles, steps=res.steps, t=res.t,
                wall_s=time.perf_counter() - t0, loop_s=res.wall, dx=case.solver.dx,
                peak_rss_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+    if res.status == "failed":
+        row["message"] = res.diagnosis.format()
+    judge(hc, row, out, caught=res.status == "failed")
+    if math.isfinite(res.t) and res.t > 0:
+        row["wall_per_sim_s"] = res.wall / res.t
+    return row
+
+
+def judge(hc: HardCase, row: dict, out, caught: bool) -> dict:
+    """Criteria, outcome and verdict of a hard case's row from its result file `out`; also
+    re-judges a stored row after the criteria change (scripts/stability.py --reassess)."""
+    from .post.result import open_result
+    from .post.stability import assess
     r = open_result(out)
     try:
         crit = assess(r, hc.still)
@@ -182,13 +193,11 @@ def run_hard_case(hc: HardCase, scheme: str, size: str, outdir) -> dict:
         r.close()
     row["criteria"] = [c.__dict__ for c in crit]
     row["failed"] = [c.name for c in crit if not c.passed]
-    if res.status == "failed":
-        row.update(outcome="caught", message=res.diagnosis.format())
+    if caught:
+        row["outcome"] = "caught"
         nan_free = next(c for c in crit if c.name == "finite").passed
         row["passed"] = hc.expect in ("caught", "stable_or_caught") and nan_free
     else:
         row["outcome"] = "stable" if not row["failed"] else "unstable"
         row["passed"] = hc.expect in ("stable", "stable_or_caught") and not row["failed"]
-    if math.isfinite(res.t) and res.t > 0:
-        row["wall_per_sim_s"] = res.wall / res.t
     return row

@@ -22,8 +22,22 @@ def test_still_water_100_crossings(tmp_path, scheme):
     # WCSPH from the lattice: 0.90% of sqrt(g d) at the top corners at this dx (2.3% before
     # the mirror floor of terms/wall_adami2012.py; docs/validation/stability.md)
     for name in ("status", "finite", "lost", "outside", "penetration", "mass", "energy", "dt",
-                 "still speed", "settled speed", "flat surface"):
+                 "still speed", "settled speed", "flat surface", "spacing"):
         assert c[name]["passed"], c[name]["detail"]
+
+
+def test_closest_pair_finds_a_pair_that_clusters():
+    """The spacing criterion's distance: a lattice of spacing 0.1 with one particle moved to
+    0.03 of its neighbour."""
+    import numpy as np
+
+    from sphsim.post.stability import _closest_pair
+    X, Y = np.meshgrid(np.arange(10) * 0.1, np.arange(5) * 0.1)
+    x, y = X.ravel(), Y.ravel()
+    assert _closest_pair(x, y) == pytest.approx(0.1)
+    x = x.copy()
+    x[12] = x[11] + 0.03
+    assert _closest_pair(x, y) == pytest.approx(0.03)
 
 
 @pytest.mark.parametrize("scheme", ["wcsph", "isph"])

@@ -19,7 +19,9 @@ a dam-break impact, steep waves, large-amplitude sway) can be checked automatica
 - still water only (no wavemaker, no moving body, one flat fluid top): the largest speed stays
   below 1% of sqrt(g d) over the whole run ("still speed") and after the start-up, two crossing
   times L / sqrt(g d) ("settled speed"), and the free surface (top fluid particle of each 2h-wide column, 2h away
-  from the side walls) stays flat within dx/4 at every snapshot.
+  from the side walls) stays flat within dx/4 at every snapshot, and no two fluid particles
+  come closer than dx/2 in any snapshot ("spacing": the clustering and pairing that shifting
+  is there to prevent; Lind et al. 2012).
 """
 
 from __future__ import annotations
@@ -34,6 +36,7 @@ from ..particles import FLUID, LOST
 ENERGY_TOL = 0.01
 STILL_SPEED_TOL = 0.01
 FLAT_TOL = 0.25  # of dx
+SPACING_TOL = 0.5  # of dx
 
 
 @dataclass
@@ -236,7 +239,21 @@ def assess(res, still: bool | None = None) -> list[Criterion]:
         out.append(Criterion("flat surface", spread / dx, FLAT_TOL, spread / dx < FLAT_TOL,
                              f"largest spread of the surface {spread / dx:.3g} dx (limit "
                              f"{FLAT_TOL:g} dx); mean particle height moved {drop / dx:+.3g} dx"))
+        gap = min(_closest_pair(X[f][kind[f] == FLUID].astype(float),
+                                Y[f][kind[f] == FLUID].astype(float)) for f in range(times.size))
+        out.append(Criterion("spacing", gap / dx, SPACING_TOL, gap / dx > SPACING_TOL,
+                             f"closest fluid pair {gap / dx:.3g} dx over the run (limit "
+                             f"{SPACING_TOL:g} dx: particles that pair up or cluster)"))
     return out
+
+
+def _closest_pair(x, y) -> float:
+    """The smallest distance between two fluid particles of a frame."""
+    from scipy.spatial import cKDTree
+    if x.size < 2:
+        return float("inf")
+    xy = np.stack([x, y], axis=1)
+    return float(cKDTree(xy).query(xy, k=2)[0][:, 1].min())
 
 
 def crossing_time(case) -> float:

@@ -79,6 +79,9 @@ def run(case: Path = typer.Argument(..., help="case YAML file"),
                    f"({res.steps / max(res.wall, 1e-9):.1f} steps/s, "
                    f"{res.n_particles * n_steps / max(res.wall, 1e-9):.3g} particle-steps/s; "
                    f"start-up incl. JIT {res.startup:.1f} s)")
+        if res.timers and res.wall > 0:
+            typer.echo("phases: " + ", ".join(f"{k} {100 * v / res.wall:.0f}%"
+                                              for k, v in res.timers.items()))
         import resource
         peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
         typer.echo(f"result: {res.path} (peak memory {peak:.0f} MB)")

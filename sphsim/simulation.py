@@ -187,6 +187,10 @@ class Simulation:
         if settle_failed is not None:
             status, diag, end = "failed", settle_failed, st.t
         last_report = time.perf_counter()
+        # outside the solver's own phases: the health check, and the output (the gauges,
+        # probes and forces measured for the series, snapshots, checkpoints)
+        spent = {"health": 0.0, "output": 0.0}
+        base = {}
         try:
             while st.t < end - 1e-12:
                 dt = st.dt
@@ -194,11 +198,13 @@ class Simulation:
                 if t_warm is None:
                     t_warm = time.perf_counter()
                     startup += t_warm - t_ready
+                    base = dict(self.solver.timers)  # the first step (JIT) is start-up
                 stable = self.solver.stable_dt(parts, so)
                 if fixed is None:
                     st.dt = min(stable, DT_GROWTH * dt)
                 else:
                     st.dt = fixed
+                t_h = time.perf_counter()
                 if st.step % so.check_every == 0 or st.t >= end - 1e-12:
                     diag = self.health.check(st, st.dt)
                     if diag is None and fixed is not None and fixed > 2.0 * stable:
@@ -208,8 +214,11 @@ class Simulation:
                     if diag is not None:
                         status = "failed"
                         break
+                t_o = time.perf_counter()
                 self._outputs(dt)
                 now = time.perf_counter()
+                spent["health"] += t_o - t_h
+                spent["output"] += now - t_o
                 if self.progress is not None:
                     self.progress(st, now - self.t_start)
                 elif now - last_report > 10.0:
@@ -234,4 +243,6 @@ class Simulation:
         n_steps = st.step - steps0 - (1 if t_warm is not None else 0)
         return RunResult(status, str(case.output.path), n_steps, st.t,
                          time.perf_counter() - t_loop, startup, parts.n,
-                         int(np.count_nonzero(parts.kind != 1)), diag, dict(self.solver.timers))
+                         int(np.count_nonzero(parts.kind != 1)), diag,
+                         {**{k: v - base.get(k, 0.0) for k, v in self.solver.timers.items()},
+                          **spent})

@@ -28,6 +28,12 @@ def test_run_postprocess_and_overwrite_protection(tmp_path):
     r = runner.invoke(app, args)
     assert r.exit_code == 0, r.output
     assert "finished" in r.output and "steps/s" in r.output
+    # the loop's wall by phase, the solver's and the output's, each a share of it
+    phases = dict(item.rsplit(" ", 1) for item in
+                  r.output.split("phases: ")[1].splitlines()[0].split(", "))
+    assert {"neighbours", "rates", "health", "output"} <= set(phases)
+    shares = [float(v.rstrip("%")) for v in phases.values()]
+    assert all(0 <= v <= 100 for v in shares) and 50 <= sum(shares) <= 101
     before = out.read_bytes()
     r = runner.invoke(app, args)
     assert r.exit_code == 2 and "--overwrite" in r.output

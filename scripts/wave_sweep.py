@@ -14,7 +14,9 @@ pieces).
 Usage: python scripts/wave_sweep.py [--kh 3.0 1.6 1.2] [--dx 0.01] [--scheme isph] [--again]
        [--second-order]   (Madsen's 1971 second-order stroke, wavemaker.second_order; its own rows)
 Cost (ISPH, dx = 0.01, 2 threads): about 7 min at kh = 3, 14 min at 1.6, 18 min at 1.2;
-kh = 0.8 needs a 31 m tank (155,000 particles, about an hour) and kh = 0.5 one of 50 m.
+kh = 0.8 needs a 31 m tank (155,000 particles, about an hour) and kh = 0.5 one of 50 m. At
+H/dx = 10 (dx = 0.005, 306,000 particles at kh = 1.6) 77 min at kh = 1.6 (session 18);
+`sphsim check` with the overrides of `overrides()` gives the steps within 1%.
 """
 
 from __future__ import annotations

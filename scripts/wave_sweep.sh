@@ -6,7 +6,8 @@
 # is skipped unless --again is given, and a point cut short (a session's end, a crash) that left
 # a checkpoint is continued from it with `sphsim run --resume`.
 # Usage: [SCHEME=isph] [DX=0.01] scripts/wave_sweep.sh [kh ...]   e.g. scripts/wave_sweep.sh 3.0 1.6 1.2
-# Cost (ISPH, dx = 0.01, 2 threads): about 10 min at kh = 3, 20 min at 1.6, 30 min at 1.2;
+# Cost (ISPH, dx = 0.01, 2 threads): about 10 min at kh = 3, 20 min at 1.6, 30 min at 1.2
+# (H/dx = 5); at H/dx = 10 (DX=0.005) 77 min at kh = 1.6;
 # WCSPH takes about twice ISPH's wall time at dx = 0.01 (docs/validation/speed_vs_error.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -14,7 +14,9 @@ from .scene import build_scene
 # docs/validation/speed_vs_error.md (sessions 16-17, 2026-12-14: dam break at dx 0.01 m,
 # quartic kernel h = 1.3 dx, WCSPH 2.2e6, ISPH 2.4e5 with its pressure solve; the wave tank at
 # h = 1.7 dx: WCSPH 1.4e6, ISPH 2.2e5). The machine's speed drifts between sessions (1.7x
-# faster the day of docs/validation/bench.txt), so the figures are those of a slow day.
+# faster the day of docs/validation/bench.txt), so the figures are those of a slow day. ISPH
+# slows somewhat with size: 1.8e5 at 306,000 particles (the kh = 1.6 wave tank at dx 0.005,
+# docs/validation/wave_sweep.md), so its estimate is short by a third there.
 PARTICLE_STEPS_PER_SECOND = 2.2e6
 ISPH_PARTICLE_STEPS_PER_SECOND = 2.4e5
 BYTES_PER_PARTICLE = 17 * 8 + 3 * 8 + 64  # arrays + neighbour bins + sort scratch

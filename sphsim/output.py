@@ -79,6 +79,13 @@ class ResultWriter:
                         ds["series"].dimensions["row"].size < self.row:
                     raise CaseError(f"cannot resume: {self.path} holds fewer frames than its "
                                     "checkpoint records (was it replaced?)")
+                missing = [k for k in self.series_fields if k not in ds["series"].variables]
+            if missing:  # a column this version records and the run's first piece did not
+                with self._open("a") as ds:
+                    for name in missing:
+                        units, long = self.series_fields[name]
+                        var = ds["series"].createVariable(name, "f8", ("row",))
+                        var.units, var.long_name = units, long + " (from the resume on)"
             self.set_status("running")
 
     def _open(self, mode, tries: int = 20):

@@ -166,3 +166,24 @@ def test_sigkill_leaves_readable_file_and_resumes(tmp_path):
     assert m1["step"] == m2["step"]
     for k in s1:
         np.testing.assert_array_equal(s1[k], s2[k], err_msg=k)
+
+
+def test_resume_adds_a_series_column_the_first_piece_lacked(tmp_path, monkeypatch):
+    """A run started by an older version that recorded fewer series columns continues: the
+    resume adds the new column (NaN over the rows written before it)."""
+    import sphsim.output as output
+    b = tmp_path / "b.nc"
+    first = load_case(CASES / "dam_break.yaml", [f"output.path={b}", *COARSE,
+                                                 "solver.end_time=0.05"])
+    Simulation(first).run()
+    monkeypatch.setattr(output, "SERIES_BASE",
+                        {**output.SERIES_BASE, "new_column": ("1", "a column added later")})
+    second = load_case(CASES / "dam_break.yaml", [f"output.path={b}", *COARSE,
+                                                  "solver.end_time=0.1"])
+    res = Simulation(second, resume=True).run()
+    assert res.status == "finished"
+    ser = xr.open_dataset(b, group="series")
+    assert ser["time"].values[-1] >= 0.1 - 1e-9
+    assert ser["new_column"].sizes["row"] == ser["time"].sizes["row"]
+    assert "added later (from the resume on)" in ser["new_column"].attrs["long_name"]
+    ser.close()

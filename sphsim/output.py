@@ -84,8 +84,10 @@ class ResultWriter:
                 with self._open("a") as ds:
                     for name in missing:
                         units, long = self.series_fields[name]
-                        var = ds["series"].createVariable(name, "f8", ("row",))
+                        var = ds["series"].createVariable(name, "f8", ("row",),
+                                                          fill_value=np.nan)
                         var.units, var.long_name = units, long + " (from the resume on)"
+                        var.first_row = self.row  # NaN before it
             self.set_status("running")
 
     def _open(self, mode, tries: int = 20):

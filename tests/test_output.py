@@ -186,4 +186,17 @@ def test_resume_adds_a_series_column_the_first_piece_lacked(tmp_path, monkeypatc
     assert ser["time"].values[-1] >= 0.1 - 1e-9
     assert ser["new_column"].sizes["row"] == ser["time"].sizes["row"]
     assert "added later (from the resume on)" in ser["new_column"].attrs["long_name"]
+    first = int(ser["new_column"].attrs["first_row"])
+    assert 0 < first < ser.sizes["row"] and np.all(np.isnan(ser["new_column"].values[:first]))
+    n = ser.sizes["row"]
     ser.close()
+    import netCDF4
+
+    from sphsim.post.result import open_result
+    from sphsim.post.stability import assess
+    with netCDF4.Dataset(b, "a") as ds:  # what a column the solver measures holds from there
+        ds["series"]["new_column"][first:n] = np.zeros(n - first)
+    r = open_result(b)
+    finite = next(c for c in assess(r) if c.name == "finite")
+    r.close()
+    assert finite.passed, finite.detail  # the NaN before the column existed is not a NaN field

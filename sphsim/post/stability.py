@@ -151,7 +151,9 @@ def assess(res, still: bool | None = None) -> list[Criterion]:
     for q in ("x", "y", "u", "v", "p", "rho"):
         n_bad += int(np.count_nonzero(live & ~np.isfinite(sn[q].values)))
     cols = [v for v in se.data_vars if se[v].dtype.kind == "f"]
-    bad_cols = [v for v in cols if not np.all(np.isfinite(se[v].values))]
+    # a column a resumed run added holds NaN before its first row (output.ResultWriter)
+    bad_cols = [v for v in cols
+                if not np.all(np.isfinite(se[v].values[int(se[v].attrs.get("first_row", 0)):]))]
     out.append(Criterion("finite", float(n_bad + len(bad_cols)), 0.0, n_bad == 0 and not bad_cols,
                          f"{n_bad} non-finite snapshot value(s)"
                          + (f"; non-finite series: {', '.join(bad_cols)}" if bad_cols else "")))

@@ -13,6 +13,15 @@ from .result import open_result
 from .waves import plot_gauges, wave_analysis
 
 
+def _write_rows(path, keys, rows) -> None:
+    """A CSV of the dicts `rows`, one column per key (blank where a row lacks it)."""
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(keys)
+        for r in rows:
+            w.writerow([r.get(k, "") for k in keys])
+
+
 def postprocess(path, outdir=None, window=None) -> dict:
     """The comparisons of result `path` into `outdir`; `window` (t0, t1) [s] replaces the
     automatic steady window of the wave gauges, the reflection pair and the sway fit."""
@@ -50,18 +59,9 @@ def postprocess(path, outdir=None, window=None) -> dict:
             wa = wave_analysis(res, window)
             keys = ["gauge", "x", "H1", "H_theory", "H_error", "H2", "H3", "mean_level", "phase",
                     "phase_theory", "phase_error", "H_zero_crossing", "T_zero_crossing", "t0", "t1", "window_ok"]
-            with open(out / "gauges.csv", "w", newline="") as f:
-                w = csv.writer(f)
-                w.writerow(keys)
-                for r in wa["gauges"]:
-                    w.writerow([r.get(k, "") for k in keys])
+            _write_rows(out / "gauges.csv", keys, wa["gauges"])
             if wa["probes"]:
-                pkeys = list(wa["probes"][0])
-                with open(out / "probes.csv", "w", newline="") as f:
-                    w = csv.writer(f)
-                    w.writerow(pkeys)
-                    for r in wa["probes"]:
-                        w.writerow([r.get(k, "") for k in pkeys])
+                _write_rows(out / "probes.csv", list(wa["probes"][0]), wa["probes"])
                 summary["files"].append(str(out / "probes.csv"))
             (out / "waves.json").write_text(json.dumps(wa, indent=2))
             plot_gauges(res, wa, out / "gauges_vs_theory.png")

@@ -5,13 +5,14 @@ per-step medians by a few per cent).
 
 Usage: python scripts/profile_isph.py [--case cases/wave_tank.yaml] [--dx 0.01] [--steps 40]
        [--threads 2] [--set KEY=VALUE ...] [--resume RESULT.nc] [--amg KIND] [--rtol R]
-       [--refresh on|off]
+       [--refresh on|off] [--blocks K]
 
 The first steps of a run (still water, a fresh AMG hierarchy) are cheaper than those of a
 developed flow; --resume RESULT.nc profiles from the checkpoint of an earlier run instead (the
 case and --set overrides must be those of that run; the files are copied, not changed);
---amg, --rtol and --refresh switch the pressure solver's preconditioner, tolerance and Galerkin
-refresh after the resume (solver.isph options cannot change on a resume).
+--amg, --rtol, --refresh and --blocks switch the pressure solver's preconditioner, tolerance,
+Galerkin refresh and smoother blocks (solver.isph.smoother_blocks) after the resume
+(solver.isph options cannot change on a resume).
 """
 
 from __future__ import annotations
@@ -39,6 +40,7 @@ def main(argv=None):
     ap.add_argument("--amg", default=None, choices=["smoothed_aggregation", "ruge_stuben", "none"])
     ap.add_argument("--rtol", type=float, default=None)
     ap.add_argument("--refresh", choices=["on", "off"], default=None)
+    ap.add_argument("--blocks", type=int, default=None)
     a = ap.parse_args(argv)
     import shutil
 
@@ -68,6 +70,8 @@ def main(argv=None):
             so.pressure.rtol = a.rtol
         if a.refresh:
             so.pressure.refresh = a.refresh == "on"
+        if a.blocks:
+            so.pressure.blocks, so.pressure.M = a.blocks, None
         so.step(st, st.dt)
         rows = []
         t0_sim = st.t

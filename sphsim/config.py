@@ -205,6 +205,11 @@ class ISPH(_Model):
     amg: Literal["smoothed_aggregation", "ruge_stuben", "none"] = _f(
         "ruge_stuben", "", "pyamg preconditioner of CG (none: Jacobi)")
     rtol: Annotated[Float, Field(gt=0, lt=1)] = _f(1e-6, "", "CG relative residual tolerance")
+    smoother_blocks: Annotated[Int, Field(ge=1, le=256)] = _f(
+        2, "", "row blocks of the V-cycle's Gauss-Seidel sweeps on levels of 4,000 rows or more, "
+               "swept at once on the threads (hybrid Gauss-Seidel: Jacobi between blocks; the "
+               "CG solve 12-18% shorter on two threads, docs/validation/amg.md); 1: plain "
+               "Gauss-Seidel, pyamg's cycle to the bit")
     max_iterations: Annotated[Int, Field(ge=1, le=100000)] = _f(
         500, "", "CG iterations before the solve counts as failed")
     rebuild: Literal["cost", "iterations"] = _f(

@@ -200,6 +200,97 @@ def test_compiled_vcycle_is_pyamgs_to_the_bit(system, amg):
             np.testing.assert_array_equal(M(r), ref)
 
 
+def test_coarse_solve_is_cholesky_or_the_pseudo_inverse_when_singular():
+    """The coarsest level's dense solve: an SPD matrix is solved exactly (Cholesky); a singular
+    one (the 1-D Neumann Laplacian, constant null space) gets the pseudo-inverse's
+    minimum-norm solution, as pyamg's default gives."""
+    import scipy.sparse as sp
+
+    from sphsim.solvers.ppe import CoarseSolve
+    n = 40
+    lap = sp.diags([-np.ones(n - 1), 2 * np.ones(n), -np.ones(n - 1)], [-1, 0, 1]).tocsr()
+    b = np.sin(np.arange(n))
+    cs = CoarseSolve()
+    x = cs(lap, b)
+    assert cs.cholesky
+    np.testing.assert_allclose(lap @ x, b, rtol=0, atol=1e-10)
+    neu = lap.tolil()
+    neu[0, 0] = neu[n - 1, n - 1] = 1.0
+    neu = neu.tocsr()
+    b0 = b - b.mean()
+    x = cs(neu, b0)
+    assert not cs.cholesky
+    np.testing.assert_allclose(x, np.linalg.pinv(neu.toarray()) @ b0, rtol=0, atol=1e-9)
+    assert abs(x.mean()) < 1e-9
+
+
+def test_hybrid_sweep_is_gauss_seidel_inside_blocks_jacobi_across(system):
+    """The hybrid sweep over one block is the plain sweep to the bit; over three blocks each
+    block is a Gauss-Seidel sweep with the other blocks' values from before the sweep
+    (checked against a plain sweep of each block's own rows)."""
+    import scipy.sparse as sp
+
+    from sphsim.solvers import multigrid as mg
+    s, parts, code = system
+    A, _ = _assemble(s, parts, code, 0.0, -9810.0, np.zeros(parts.n))
+    n = A.shape[0]
+    arr = mg.csr_arrays(A)
+    rng = np.random.default_rng(8)
+    b, x_start = rng.standard_normal((2, n))
+    one = np.array([0, n], dtype=np.int64)
+    inside, across = mg.split_blocks(*arr, one)
+    assert across[0][-1] == 0
+    for plain, hybrid in ((mg._gs_forward, mg._hgs_forward), (mg._gs_backward, mg._hgs_backward)):
+        x1, x2 = x_start.copy(), x_start.copy()
+        plain(*arr, x1, b)
+        hybrid(*inside, x2, b, one)
+        np.testing.assert_array_equal(x2, x1)
+    three = np.array([0, n // 3, 2 * n // 3, n], dtype=np.int64)
+    inside, across = mg.split_blocks(*arr, three)
+    assert across[0][-1] > 0
+    Ao = sp.csr_matrix((across[2], across[1], across[0]), shape=A.shape)
+    Ai = sp.csr_matrix((inside[2], inside[1], inside[0]), shape=A.shape)
+    assert abs(Ao + Ai - A).max() == 0.0
+    for plain, hybrid in ((mg._gs_forward, mg._hgs_forward), (mg._gs_backward, mg._hgs_backward)):
+        rhs = b - Ao @ x_start
+        x = x_start.copy()
+        hybrid(*inside, x, rhs, three)
+        for lo, hi in zip(three[:-1], three[1:]):
+            blk = A[lo:hi, lo:hi].tocsr()
+            xb = x_start[lo:hi].copy()
+            plain(*mg.csr_arrays(blk), xb, rhs[lo:hi])
+            np.testing.assert_allclose(x[lo:hi], xb, rtol=1e-13, atol=1e-13 * np.abs(xb).max())
+
+
+@pytest.mark.parametrize("amg", ["smoothed_aggregation", "ruge_stuben"])
+@pytest.mark.parametrize("blocks", [2, 5])
+def test_hybrid_smoother_vcycle_is_symmetric_and_preconditions(system, amg, blocks, monkeypatch):
+    """With the sweeps cut into row blocks (Jacobi between them) the V-cycle is still a
+    symmetric operator, repeats to the bit, and CG with it reaches the tolerance in at most a
+    few more iterations than with plain Gauss-Seidel (on this small system every level is
+    blocked: PARALLEL_ROWS lowered to 1)."""
+    from sphsim.solvers import multigrid as mg
+    monkeypatch.setattr(mg, "PARALLEL_ROWS", 1)
+    s, parts, code = system
+    A, b = _assemble(s, parts, code, 0.0, -9810.0, np.zeros(parts.n))
+    its = {}
+    for nb_ in (1, blocks):
+        ps = _pressure_solver(f"solver.isph.amg={amg}", f"solver.isph.smoother_blocks={nb_}")
+        x = ps.solve(A, b, np.zeros(parts.n))
+        assert np.linalg.norm(A @ x - b) <= 1.01 * ps.rtol * np.linalg.norm(b)
+        its[nb_] = ps.stats["iterations"]
+    M = ps.M
+    rng = np.random.default_rng(9)
+    u, v = rng.standard_normal((2, A.shape[0]))
+    a1, a2 = u @ (M @ v), v @ (M @ u)
+    assert abs(a1 - a2) <= 1e-10 * (abs(a1) + abs(a2))
+    np.testing.assert_array_equal(M @ v, M @ v)
+    # and it differs from plain Gauss-Seidel's cycle (the blocks are in effect)
+    plain = mg.VCycle(ps.ml)
+    assert not np.array_equal(plain(v), M @ v)
+    assert its[blocks] <= its[1] + 4, its
+
+
 @pytest.mark.parametrize("amg", ["smoothed_aggregation", "ruge_stuben"])
 def test_galerkin_products_are_scipys_to_the_bit(system, amg):
     """galerkin.matmul gives scipy's A @ B (same columns in the same order, same values to the
@@ -517,7 +608,7 @@ def test_amg_failure_falls_back_to_jacobi_cg(system, monkeypatch):
     # a V-cycle that returns NaN (a singular coarsest level): CG with it cannot converge
     bad = spla.LinearOperator(A.shape, matvec=lambda r: np.full_like(r, np.nan), dtype=float)
     with monkeypatch.context() as mp:
-        mp.setattr(ppe, "vcycle", lambda ml: bad)
+        mp.setattr(ppe, "vcycle", lambda ml, blocks=1: bad)
         ps = _pressure_solver("solver.isph.amg=ruge_stuben")
         x = ps.solve(A, b, np.zeros(parts.n))
     assert ps.stats["fallbacks"] == 1 and ps.stats["rebuilds"] == 1

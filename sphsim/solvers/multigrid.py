@@ -5,9 +5,15 @@ its Python wrapper, the residual b - A x, the restriction and the prolongation a
 products, each with its temporary arrays, on one thread. Here the same operations, in the same
 order and with the same sums (so the same vector to the last bit, test_isph), run as compiled
 loops on arrays kept from one cycle to the next, the residual, restriction and prolongation
-of the larger levels on all threads; the Gauss-Seidel sweeps stay sequential, as they must to
-be Gauss-Seidel. The coarsest level's solve is pyamg's own (its pseudo-inverse, BLAS).
-docs/validation/amg.md (session 17) has the timings.
+of the larger levels on all threads. With `blocks` = 1 the Gauss-Seidel sweeps stay
+sequential, as they must to be Gauss-Seidel, and the cycle is pyamg's to the bit; with more,
+each large level's rows are cut into that many contiguous blocks swept at once, Gauss-Seidel
+inside a block and Jacobi between blocks ("hybrid" Gauss-Seidel, as hypre's BoomerAMG runs on
+several threads: Baker, Falgout, Kolev & Yang 2011, "Multigrid smoothers for ultraparallel
+computing", SIAM J. Sci. Comput. 33). The particles are ordered by cell, so a block is a
+compact region and few of its couplings cross to another. The coarsest level's solve is the
+hierarchy's own (ppe.CoarseSolve, a dense Cholesky factor). docs/validation/amg.md (sessions 17, 19) has the
+timings.
 """
 from __future__ import annotations
 
@@ -43,6 +49,93 @@ def _make_sweep(forward: bool):
 
 _gs_forward = _make_sweep(True)
 _gs_backward = _make_sweep(False)
+
+
+def _make_block_sweep(forward: bool):
+    """One hybrid Gauss-Seidel sweep over the row blocks [bounds[k], bounds[k + 1]), the blocks
+    on all threads, on the within-block part of the matrix (`split_blocks`), with c the
+    across-block part times x from before the sweep moved to the right-hand side (`rhs` =
+    b - c), so the result does not depend on the threads' timing. Forward, it is
+    x <- x + (D + L_b)^-1 (b - A x) with L_b the strictly lower part of A within the blocks;
+    backward, (D + U_b) = (D + L_b)^T for a symmetric A: the backward sweep is the forward
+    one's adjoint, so the V-cycle with a forward sweep before and a backward one after stays
+    symmetric, as CG needs. It converges where (D + L_b) + (D + L_b)^T - A = D - (the
+    couplings across blocks) is positive definite, which weak diagonal dominance (the SPH
+    Laplacian's rows) gives. The row update is written out here as in `_make_sweep`: shared
+    as an inlined helper function, both sweeps ran 1.8 times slower (0.78 against 0.44 ms a
+    forward sweep on the dam break's system, session 19)."""
+
+    @nb.njit(cache=True, parallel=True)
+    def sweep(Ap, Aj, Ax, x, rhs, bounds):
+        for k in nb.prange(bounds.size - 1):
+            lo = bounds[k]
+            hi = bounds[k + 1]
+            for t in range(hi - lo):
+                i = lo + t if forward else hi - 1 - t
+                rsum = 0.0
+                diag = 0.0
+                for q in range(Ap[i], Ap[i + 1]):
+                    j = Aj[q]
+                    if j == i:
+                        diag = Ax[q]
+                    else:
+                        rsum += Ax[q] * x[j]
+                if diag != 0.0:
+                    x[i] = (rhs[i] - rsum) / diag
+
+    return sweep
+
+
+_hgs_forward = _make_block_sweep(True)
+_hgs_backward = _make_block_sweep(False)
+
+
+@nb.njit(cache=True, parallel=True)
+def _split_count(Ap, Aj, owner, nin, noff):
+    for i in nb.prange(owner.size):
+        c = 0
+        for q in range(Ap[i], Ap[i + 1]):
+            if owner[Aj[q]] == owner[i]:
+                c += 1
+        nin[i] = c
+        noff[i] = Ap[i + 1] - Ap[i] - c
+
+
+@nb.njit(cache=True, parallel=True)
+def _split_fill(Ap, Aj, Ax, owner, ip, ij, ix, op, oj, ox):
+    for i in nb.prange(owner.size):
+        a = ip[i]
+        b = op[i]
+        for q in range(Ap[i], Ap[i + 1]):
+            j = Aj[q]
+            if owner[j] == owner[i]:
+                ij[a] = j
+                ix[a] = Ax[q]
+                a += 1
+            else:
+                oj[b] = j
+                ox[b] = Ax[q]
+                b += 1
+
+
+def split_blocks(Ap, Aj, Ax, bounds):
+    """The CSR arrays of A split into the couplings within the row blocks and those across
+    them (columns in the rows' order, indices unsigned as csr_arrays gives)."""
+    n = Ap.size - 1
+    owner = np.repeat(np.arange(bounds.size - 1, dtype=np.int64), np.diff(bounds))
+    nin = np.empty(n, np.int64)
+    noff = np.empty(n, np.int64)
+    _split_count(Ap, Aj, owner, nin, noff)
+    ip = np.zeros(n + 1, np.int64)
+    op = np.zeros(n + 1, np.int64)
+    np.cumsum(nin, out=ip[1:])
+    np.cumsum(noff, out=op[1:])
+    ij = np.empty(ip[-1], Aj.dtype)
+    oj = np.empty(op[-1], Aj.dtype)
+    ix = np.empty(ip[-1])
+    ox = np.empty(op[-1])
+    _split_fill(Ap, Aj, Ax, owner, ip, ij, ix, op, oj, ox)
+    return (ip.view(np.uint64), ij, ix), (op.view(np.uint64), oj, ox)
 
 
 @nb.njit(cache=True, inline="always")
@@ -103,13 +196,21 @@ class VCycle:
     """x = M b for the V-cycle of `ml` from a zero guess: pyamg's `__solve(0, x, b, 'V')` with
     x = 0 for a hierarchy whose smoothers are one forward Gauss-Seidel sweep before the coarse
     correction and one backward sweep after (ppe.SMOOTHING, which every hierarchy of
-    ppe.PressureSolver has)."""
+    ppe.PressureSolver has). With `blocks` > 1 the levels of at least `block_rows` rows are
+    smoothed by hybrid Gauss-Seidel over that many row blocks (the module's docstring; default
+    PARALLEL_ROWS); the smaller levels as pyamg does."""
 
-    def __init__(self, ml):
+    def __init__(self, ml, blocks: int = 1, block_rows: int | None = None):
         self.ml = ml
+        block_rows = PARALLEL_ROWS if block_rows is None else block_rows
         lv = ml.levels
         self.n = [L.A.shape[0] for L in lv]
+        self.bounds = [np.linspace(0, n, blocks + 1).astype(np.int64)
+                       if blocks > 1 and n >= max(block_rows, blocks) else None
+                       for n in self.n]
         self.A = [csr_arrays(L.A) for L in lv[:-1]]
+        self.split = [split_blocks(*a, bd) if bd is not None else None
+                      for a, bd in zip(self.A, self.bounds)]
         self.R = [csr_arrays(L.R) for L in lv[:-1]]
         self.P = [csr_arrays(L.P) for L in lv[:-1]]
         self.ops = [products(n) for n in self.n]
@@ -141,12 +242,20 @@ class VCycle:
             x, bl, r = xs[lvl], bs[lvl], self.r[lvl]
             if lvl:
                 x[:] = 0.0
-            _gs_forward(*self.A[lvl], x, bl)
             residual, matvec, _ = self.ops[lvl]
+            if self.bounds[lvl] is None:
+                _gs_forward(*self.A[lvl], x, bl)
+            else:  # x = 0: nothing across the blocks
+                _hgs_forward(*self.split[lvl][0], x, bl, self.bounds[lvl])
             residual(*self.A[lvl], x, bl, r)
             matvec(*self.R[lvl], r, bs[lvl + 1])
         xs[last][:] = self.ml.coarse_solver(self.ml.levels[-1].A, bs[last])
         for lvl in range(last - 1, -1, -1):
             self.ops[lvl][2](*self.P[lvl], xs[lvl + 1], xs[lvl])
-            _gs_backward(*self.A[lvl], xs[lvl], bs[lvl])
+            if self.bounds[lvl] is None:
+                _gs_backward(*self.A[lvl], xs[lvl], bs[lvl])
+            else:
+                rhs = self.r[lvl]
+                self.ops[lvl][0](*self.split[lvl][1], xs[lvl], bs[lvl], rhs)
+                _hgs_backward(*self.split[lvl][0], xs[lvl], rhs, self.bounds[lvl])
         return x0

@@ -243,6 +243,50 @@ the dam break at dx = 0.01 m (23,618 unknowns), 45 against 10.3 ms on the wave t
 dx = 0.01 m (45,229 unknowns, twice the non-zeros a row), with multigrid.VCycle (session 17)."""
 
 
+class CoarseSolve:
+    """The coarsest level's solve (at most 100 unknowns) by its dense inverse, formed once per
+    hierarchy (`factor`, in the set-up) from a Cholesky factor: the level's matrix is
+    symmetric positive definite as a Galerkin product R A P of the SPD system; pyamg's
+    pseudo-inverse where the factorisation fails or a pivot is below 1e-14 of the largest (a
+    coarsest matrix singular to round-off). pyamg's default, the pseudo-inverse by SVD, took
+    0.7-0.9 ms for 64 unknowns against 0.06 ms, once a refresh: every step of the dam break
+    (amg.md, session 19); applied as a product, as pyamg applies its pseudo-inverse."""
+
+    def __init__(self):
+        self.A = None
+        self.inv = None
+        self.cholesky = False
+
+    def factor(self, A):
+        import scipy.linalg as sl
+        dense = A.toarray()
+        try:
+            c = sl.cho_factor(dense, check_finite=False)
+            d = np.abs(np.diag(c[0]))
+            if not np.all(np.isfinite(c[0])) or d.min() <= 1e-7 * d.max():
+                raise np.linalg.LinAlgError("singular to round-off")
+            self.inv = sl.cho_solve(c, np.eye(dense.shape[0]), check_finite=False)
+            self.cholesky = True
+        except (np.linalg.LinAlgError, ValueError):
+            self.inv = sl.pinv(dense)
+            self.cholesky = False
+        self.A = A
+
+    def __call__(self, A, b):
+        if A is not self.A:
+            self.factor(A)
+        return self.inv @ b
+
+
+def _coarse_solver(ml):
+    """Give the hierarchy `ml` a CoarseSolve, factored now."""
+    from pyamg.multilevel import coarse_grid_solver
+    cs = CoarseSolve()
+    cs.factor(ml.levels[-1].A)
+    ml.coarse_solver = coarse_grid_solver(cs)
+    return ml
+
+
 class SolveFailed(RuntimeError):
     """The pressure solve did not converge, even with a fresh hierarchy and the fallback."""
 
@@ -277,6 +321,7 @@ class PressureSolver:
     def __init__(self, opts):
         _single_thread_blas()
         self.kind = opts.amg
+        self.blocks = opts.smoother_blocks
         self.rtol = opts.rtol
         self.maxiter = opts.max_iterations
         self.policy = opts.rebuild
@@ -310,12 +355,12 @@ class PressureSolver:
         ml = None
         try:
             if self.kind == "smoothed_aggregation":
-                ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=100,
-                                                       **SMOOTHING)
-                M = vcycle(ml)
+                ml = _coarse_solver(pyamg.smoothed_aggregation_solver(
+                    A, symmetry="symmetric", max_coarse=100, **SMOOTHING))
+                M = vcycle(ml, self.blocks)
             elif self.kind == "ruge_stuben":
-                ml = pyamg.ruge_stuben_solver(A, max_coarse=100, **SMOOTHING)
-                M = vcycle(ml)
+                ml = _coarse_solver(pyamg.ruge_stuben_solver(A, max_coarse=100, **SMOOTHING))
+                M = vcycle(ml, self.blocks)
             else:
                 M = _jacobi(A)
         except (ValueError, ArithmeticError, np.linalg.LinAlgError, IndexError) as e:
@@ -362,10 +407,10 @@ class PressureSolver:
         lv = MultilevelSolver.Level()
         lv.A = Ak
         levels.append(lv)
-        ml = MultilevelSolver(levels, coarse_solver="pinv")
+        ml = _coarse_solver(MultilevelSolver(levels))
         change_smoothers(ml, SMOOTHING["presmoother"], SMOOTHING["postsmoother"])
         self.refreshed = ml
-        self.M = vcycle(ml)
+        self.M = vcycle(ml, self.blocks)
         t = time.perf_counter() - t0
         self.stats["setup_time"] += t
         self.stats["refreshes"] += 1
@@ -462,8 +507,9 @@ def _single_thread_blas():
     threadpool_limits(limits=1, user_api="blas")
 
 
-def vcycle(ml):
-    """One V-cycle of the pyamg hierarchy `ml` from a zero guess, as a LinearOperator for CG.
+def vcycle(ml, blocks: int = 1):
+    """One V-cycle of the pyamg hierarchy `ml` from a zero guess, as a LinearOperator for CG
+    (with `blocks` > 1, the large levels smoothed by hybrid Gauss-Seidel, multigrid.VCycle).
     pyamg's own `aspreconditioner` runs `solve(b, maxiter=1)`, which also forms the residual
     b - A x before and after the cycle for its stopping test: two fine-level products per CG
     iteration that the preconditioner does not use. This applies the cycle alone, pyamg's
@@ -475,7 +521,7 @@ def vcycle(ml):
     from .multigrid import VCycle
     A = ml.levels[0].A
     if VCycle.supports(ml):
-        return spla.LinearOperator(A.shape, matvec=VCycle(ml), dtype=A.dtype)
+        return spla.LinearOperator(A.shape, matvec=VCycle(ml, blocks), dtype=A.dtype)
     cycle = getattr(ml, "_MultilevelSolver__solve", None)
     if cycle is None or len(ml.levels) == 1:
         return ml.aspreconditioner(cycle="V")

@@ -9,7 +9,9 @@ Usage: python scripts/profile_isph.py [--case cases/wave_tank.yaml] [--dx 0.01] 
 
 The first steps of a run (still water, a fresh AMG hierarchy) are cheaper than those of a
 developed flow; --resume RESULT.nc profiles from the checkpoint of an earlier run instead (the
-case and --set overrides must be those of that run; the files are copied, not changed);
+case and --set overrides must describe the scene of that run; its solver options and the
+version that wrote it may differ: the copy's resume key is set to this case's; the files are
+copied, not changed);
 --amg, --rtol, --refresh and --blocks switch the pressure solver's preconditioner, tolerance,
 Galerkin refresh and smoother blocks (solver.isph.smoother_blocks) after the resume
 (solver.isph options cannot change on a resume).
@@ -27,6 +29,18 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+
+
+def _rekey(src, dst, case):
+    """Copy a checkpoint, its resume key set to this case's: the profile starts from the
+    particle state whatever solver options (or schema version, whose new keys change the key)
+    wrote it; the case and --set overrides must still describe the same scene."""
+    from sphsim.simulation import _resume_key
+    with np.load(src, allow_pickle=False) as z:
+        data = {k: z[k] for k in z.files}
+    data["meta_resume_key"] = np.asarray(_resume_key(case))
+    with open(dst, "wb") as f:
+        np.savez(f, **data)
 
 
 def main(argv=None):
@@ -56,7 +70,7 @@ def main(argv=None):
                                   "solver.end_time=1e9"] + a.set)
         if a.resume:
             shutil.copy(a.resume, Path(tmp) / "p.nc")
-            shutil.copy(a.resume + ".ckpt.npz", Path(tmp) / "p.nc.ckpt.npz")
+            _rekey(a.resume + ".ckpt.npz", Path(tmp) / "p.nc.ckpt.npz", case)
             sim = Simulation(case, resume=True)
             st, so = sim.state, sim.solver
         else:

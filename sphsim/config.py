@@ -228,6 +228,11 @@ class ISPH(_Model):
                   "after the last rebuild (still water never does), whenever the CG time that "
                   "the stale hierarchy has cost since the last refresh (or would cost in one "
                   "solve) reaches the refresh's time; off: the hierarchy is used as it is")
+    fine_update: bool = _f(
+        True, "", "before a solve that neither rebuilds nor refreshes the AMG hierarchy, put the "
+                  "new system in its finest level (smoothing and residual on the system being "
+                  "solved, coarse levels kept; no Galerkin product); off: the kept hierarchy "
+                  "is used as it is")
     free_surface: Literal["arc", "divergence", "density"] = _f(
         "arc", "", "free-surface detection (Dirichlet pressure there): arc method (Dilts 2000), divergence "
                    "of position < 1.5, or kernel sum < 0.9")

@@ -146,7 +146,7 @@ def test_refreshed_hierarchy_follows_a_changed_surface(system, amg):
     its = {}
     for refresh in (False, True):
         ps = _pressure_solver(f"solver.isph.amg={amg}", f"solver.isph.refresh={refresh}",
-                              "solver.isph.rebuild_factor=100")
+                              "solver.isph.rebuild_factor=100", "solver.isph.fine_update=false")
         ps.solve(A, b, np.zeros(parts.n))
         fresh = ps.stats["iterations"]
         ps.solve(A, b, np.zeros(parts.n))
@@ -158,6 +158,34 @@ def test_refreshed_hierarchy_follows_a_changed_surface(system, amg):
         assert np.linalg.norm(A2 @ x2 - b2) <= 1.01 * ps.rtol * np.linalg.norm(b2)
         its[refresh] = ps.stats["iterations"]
     assert its[True] < its[False] and its[False] == stale, its
+
+
+@pytest.mark.parametrize("amg", ["smoothed_aggregation", "ruge_stuben"])
+def test_fine_update_smooths_the_new_system_with_the_coarse_levels_kept(system, amg):
+    """With solver.isph.fine_update a solve that neither rebuilds nor refreshes puts its own
+    matrix in the hierarchy's finest level and keeps the coarse levels (the same objects): the
+    changed surface's system then takes fewer iterations than with the stale hierarchy used
+    as it is, the cycle stays symmetric, and each such solve is counted."""
+    s, parts, code = system
+    A, b, A2, b2 = _two_systems(s, parts, code)
+    its = {}
+    for fine in (False, True):
+        ps = _pressure_solver(f"solver.isph.amg={amg}", "solver.isph.refresh=false",
+                              "solver.isph.rebuild_factor=100", f"solver.isph.fine_update={fine}")
+        ps.solve(A, b, np.zeros(parts.n))
+        coarse = [L.A for L in ps.ml.levels[1:]]
+        x2 = ps.solve(A2, b2, np.zeros(parts.n))
+        assert np.linalg.norm(A2 @ x2 - b2) <= 1.01 * ps.rtol * np.linalg.norm(b2)
+        assert ps.stats["rebuilds"] == 1 and ps.stats["refreshes"] == 0
+        assert ps.stats["fine_updates"] == int(fine)
+        its[fine] = ps.stats["iterations"]
+    lv = ps.M.cycle.ml.levels
+    assert lv[0].A is A2 and all(L.A is c for L, c in zip(lv[1:], coarse))
+    rng = np.random.default_rng(4)
+    u, v = rng.standard_normal((2, A.shape[0]))
+    a1, a2 = u @ (ps.M @ v), v @ (ps.M @ u)
+    assert abs(a1 - a2) <= 1e-10 * (abs(a1) + abs(a2))
+    assert its[True] < its[False], its
 
 
 @pytest.mark.parametrize("amg", ["smoothed_aggregation", "ruge_stuben"])
@@ -348,12 +376,13 @@ def test_cg_is_scipys_to_the_bit(system):
 
 def test_stale_hierarchy_is_refreshed_before_it_is_rebuilt(system):
     """A solve slow enough for the rebuild rule, made with a hierarchy not refreshed since its
-    build, is followed by a refresh, not a rebuild; without the refresh it is rebuilt."""
+    build, is followed by a refresh, not a rebuild; without the refresh it is rebuilt (the
+    kept hierarchy used as it is, fine_update off, the case these rules are made for)."""
     s, parts, code = system
     A, b, A2, b2 = _two_systems(s, parts, code)
     for refresh in (True, False):
         ps = _pressure_solver("solver.isph.amg=ruge_stuben", f"solver.isph.refresh={refresh}",
-                              "solver.isph.rebuild_factor=1.0")
+                              "solver.isph.rebuild_factor=1.0", "solver.isph.fine_update=false")
         ps.solve(A, b, np.zeros(parts.n))
         fresh = ps.stats["iterations"]
         ps.solve(A2, b2, np.zeros(parts.n))
@@ -370,7 +399,8 @@ def test_refresh_is_not_repeated_while_it_has_nothing_to_gain(system):
     one, is refreshed (PressureSolver._refresh_due), all counted in CG iterations."""
     s, parts, code = system
     A, b, A2, b2 = _two_systems(s, parts, code)
-    ps = _pressure_solver("solver.isph.amg=ruge_stuben", "solver.isph.rebuild_factor=100")
+    ps = _pressure_solver("solver.isph.amg=ruge_stuben", "solver.isph.rebuild_factor=100",
+                          "solver.isph.fine_update=false")
     ps.solve(A, b, np.zeros(parts.n))
     ps.solve(A2, b2, np.zeros(parts.n))  # stale: slowed
     ps.solve(A2, b2, np.zeros(parts.n))  # refreshed

@@ -87,6 +87,8 @@ SERIES = {"ppe_iterations": ("1", "CG iterations of the last pressure solve"),
           "ppe_rebuilds": ("1", "AMG hierarchies built so far"),
           "ppe_refreshes": ("1", "Galerkin refreshes of the AMG hierarchy so far (coarse "
                                  "matrices recomputed, interpolation kept)"),
+          "ppe_fine_updates": ("1", "pressure solves so far whose AMG hierarchy got the new "
+                                    "system as its finest level alone (solver.isph.fine_update)"),
           "ppe_fallbacks": ("1", "pressure solves so far that fell back to Jacobi-"
                                  "preconditioned CG (the AMG set-up failed, or CG with a fresh "
                                  "hierarchy did not converge)"),
@@ -375,6 +377,7 @@ class ISPH:
                 "ppe_setup_time": st["setup_time"], "ppe_solve_time": st["solve_time"],
                 "ppe_rebuilds": float(st["rebuilds"]), "ppe_refreshes": float(st["refreshes"]),
                 "ppe_fallbacks": float(st["fallbacks"]),
+                "ppe_fine_updates": float(st["fine_updates"]),
                 "surface_particles": float(self.n_surface),
                 "particles_reflected": float(self.n_reflected)}
 

@@ -198,9 +198,10 @@ class VCycle:
     correction and one backward sweep after (ppe.SMOOTHING, which every hierarchy of
     ppe.PressureSolver has). With `blocks` > 1 the levels of at least `block_rows` rows are
     smoothed by hybrid Gauss-Seidel over that many row blocks (the module's docstring; default
-    PARALLEL_ROWS); the smaller levels as pyamg does."""
+    PARALLEL_ROWS); the smaller levels as pyamg does. `reuse`: an earlier VCycle whose levels
+    with the same matrix objects keep its block split."""
 
-    def __init__(self, ml, blocks: int = 1, block_rows: int | None = None):
+    def __init__(self, ml, blocks: int = 1, block_rows: int | None = None, reuse=None):
         self.ml = ml
         block_rows = PARALLEL_ROWS if block_rows is None else block_rows
         lv = ml.levels
@@ -209,8 +210,15 @@ class VCycle:
                        if blocks > 1 and n >= max(block_rows, blocks) else None
                        for n in self.n]
         self.A = [csr_arrays(L.A) for L in lv[:-1]]
-        self.split = [split_blocks(*a, bd) if bd is not None else None
-                      for a, bd in zip(self.A, self.bounds)]
+        self.split = []
+        for k, (a, bd) in enumerate(zip(self.A, self.bounds)):
+            shared = (reuse is not None and k < len(reuse.ml.levels) - 1
+                      and reuse.ml.levels[k].A is lv[k].A
+                      and (reuse.bounds[k] is None) == (bd is None))
+            if shared:
+                self.split.append(reuse.split[k])
+            else:
+                self.split.append(split_blocks(*a, bd) if bd is not None else None)
         self.R = [csr_arrays(L.R) for L in lv[:-1]]
         self.P = [csr_arrays(L.P) for L in lv[:-1]]
         self.ops = [products(n) for n in self.n]

@@ -293,7 +293,9 @@ class SolveFailed(RuntimeError):
 
 class PressureSolver:
     """CG on the pressure system, preconditioned by a pyamg hierarchy that is kept from step to
-    step (the system changes slowly and its numbering is fixed), its coarse matrices
+    step (the system changes slowly and its numbering is fixed), with the new system put in
+    its finest level before each solve that neither builds nor refreshes (`fine_update`,
+    `_update_fine`: no Galerkin product), its coarse matrices
     recomputed from a new system (`refresh`, see `_refresh`), once a solve has taken more
     iterations than the one right after the last rebuild (still water never does), whenever
     the extra CG iterations of the stale hierarchy reach a refresh's cost (`_refresh_due`), and
@@ -336,6 +338,8 @@ class PressureSolver:
         self.ref_due = False
         self.ml = None
         self.refreshed = None
+        self.fine_update = opts.fine_update
+        self.current = None
         self.M = None
         self.setup_failed = False
         self.setup_error = None
@@ -345,7 +349,7 @@ class PressureSolver:
         self.excess = 0.0
         self.stats = {"iterations": 0, "residual": 0.0, "setup_time": 0.0, "solve_time": 0.0,
                       "rebuilds": 0, "refreshes": 0, "fallbacks": 0, "total_iterations": 0,
-                      "solves": 0}
+                      "solves": 0, "fine_updates": 0}
 
     def _build(self, A):
         import time
@@ -375,6 +379,7 @@ class PressureSolver:
         self.stats["setup_time"] += self.last_setup
         self.stats["rebuilds"] += 1
         self.ml, self.M, self.base, self.age, self.excess = ml, M, None, 0, 0.0
+        self.current = ml
         self.setup_failed = ml is None and self.kind != "none"
 
     def _refresh(self, A):
@@ -409,11 +414,42 @@ class PressureSolver:
         levels.append(lv)
         ml = _coarse_solver(MultilevelSolver(levels))
         change_smoothers(ml, SMOOTHING["presmoother"], SMOOTHING["postsmoother"])
-        self.refreshed = ml
+        self.refreshed = self.current = ml
         self.M = vcycle(ml, self.blocks)
         t = time.perf_counter() - t0
         self.stats["setup_time"] += t
         self.stats["refreshes"] += 1
+
+    def _update_fine(self, A):
+        """The current hierarchy with its finest matrix replaced by the system being solved,
+        the coarse levels (matrices, interpolation, the coarsest inverse) kept as they are:
+        the V-cycle's smoothing and residual on the finest level then act on the new system
+        at the cost of the cycle's arrays alone (no Galerkin product). A hierarchy used as it
+        is smooths with the last refreshed system's matrix; the stale coarse levels cost less.
+        On the dam break at dx = 0.01 m (30 steps from t = 0.5 s) this alone, in place of every
+        Galerkin refresh, gave 12.3 CG iterations a step against 11.4 with a refresh before
+        every solve (amg.md, session 19). The cycle stays symmetric (R = P^T, symmetric
+        levels, the same smoothers)."""
+        import time
+
+        from pyamg.multilevel import MultilevelSolver
+        from pyamg.relaxation.smoothing import change_smoothers
+        t0 = time.perf_counter()
+        base = self.current
+        levels = []
+        for k, old in enumerate(base.levels):
+            lv = MultilevelSolver.Level()
+            lv.A = A if k == 0 else old.A
+            if k < len(base.levels) - 1:
+                lv.P, lv.R = old.P, old.R
+            levels.append(lv)
+        ml = MultilevelSolver(levels)
+        ml.coarse_solver = base.coarse_solver
+        change_smoothers(ml, SMOOTHING["presmoother"], SMOOTHING["postsmoother"])
+        self.current = ml
+        self.M = vcycle(ml, self.blocks, reuse=getattr(self.M, "cycle", None))
+        self.stats["setup_time"] += time.perf_counter() - t0
+        self.stats["fine_updates"] += 1
 
     def _refresh_due(self):
         """Whether to refresh before this solve. A kept hierarchy j solves past its last refresh
@@ -449,6 +485,8 @@ class PressureSolver:
         elif self.refresh and self.ml is not None and self.slowed and self._refresh_due():
             self._refresh(A)
             refreshed = True
+        elif self.fine_update and self.current is not None and self.current.levels[0].A is not A:
+            self._update_fine(A)
         x, info, its = self._cg(A, b, x0, self.M, self.maxiter)
         fresh = self.age == 0
         if info != 0 and not fresh:
@@ -507,9 +545,10 @@ def _single_thread_blas():
     threadpool_limits(limits=1, user_api="blas")
 
 
-def vcycle(ml, blocks: int = 1):
+def vcycle(ml, blocks: int = 1, reuse=None):
     """One V-cycle of the pyamg hierarchy `ml` from a zero guess, as a LinearOperator for CG
-    (with `blocks` > 1, the large levels smoothed by hybrid Gauss-Seidel, multigrid.VCycle).
+    (with `blocks` > 1, the large levels smoothed by hybrid Gauss-Seidel, multigrid.VCycle;
+    `reuse`, an earlier VCycle whose coarse levels this one shares, saves their set-up).
     pyamg's own `aspreconditioner` runs `solve(b, maxiter=1)`, which also forms the residual
     b - A x before and after the cycle for its stopping test: two fine-level products per CG
     iteration that the preconditioner does not use. This applies the cycle alone, pyamg's
@@ -521,7 +560,10 @@ def vcycle(ml, blocks: int = 1):
     from .multigrid import VCycle
     A = ml.levels[0].A
     if VCycle.supports(ml):
-        return spla.LinearOperator(A.shape, matvec=VCycle(ml, blocks), dtype=A.dtype)
+        cycle = VCycle(ml, blocks, reuse=reuse)
+        op = spla.LinearOperator(A.shape, matvec=cycle, dtype=A.dtype)
+        op.cycle = cycle
+        return op
     cycle = getattr(ml, "_MultilevelSolver__solve", None)
     if cycle is None or len(ml.levels) == 1:
         return ml.aspreconditioner(cycle="V")

@@ -254,35 +254,41 @@ def test_coarse_solve_is_cholesky_or_the_pseudo_inverse_when_singular():
 
 def test_hybrid_sweep_is_gauss_seidel_inside_blocks_jacobi_across(system):
     """The hybrid sweep over one block is the plain sweep to the bit; over three blocks each
-    block is a Gauss-Seidel sweep with the other blocks' values from before the sweep
-    (checked against a plain sweep of each block's own rows)."""
+    block is a Gauss-Seidel sweep with the other blocks' values from before the sweep on the
+    right-hand side (checked against a plain sweep of each block's own rows, and the cross
+    residual against scipy's product with the couplings across blocks)."""
     import scipy.sparse as sp
 
     from sphsim.solvers import multigrid as mg
     s, parts, code = system
     A, _ = _assemble(s, parts, code, 0.0, -9810.0, np.zeros(parts.n))
+    assert A.has_sorted_indices
     n = A.shape[0]
     arr = mg.csr_arrays(A)
     rng = np.random.default_rng(8)
     b, x_start = rng.standard_normal((2, n))
     one = np.array([0, n], dtype=np.int64)
-    inside, across = mg.split_blocks(*arr, one)
-    assert across[0][-1] == 0
+    rg = mg.block_ranges(arr[0], arr[1], one)
+    np.testing.assert_array_equal(rg[0], A.indptr[:-1])
+    np.testing.assert_array_equal(rg[1], A.indptr[1:])
     for plain, hybrid in ((mg._gs_forward, mg._hgs_forward), (mg._gs_backward, mg._hgs_backward)):
         x1, x2 = x_start.copy(), x_start.copy()
         plain(*arr, x1, b)
-        hybrid(*inside, x2, b, one)
+        hybrid(*arr, *rg, x2, b, one)
         np.testing.assert_array_equal(x2, x1)
     three = np.array([0, n // 3, 2 * n // 3, n], dtype=np.int64)
-    inside, across = mg.split_blocks(*arr, three)
-    assert across[0][-1] > 0
-    Ao = sp.csr_matrix((across[2], across[1], across[0]), shape=A.shape)
-    Ai = sp.csr_matrix((inside[2], inside[1], inside[0]), shape=A.shape)
-    assert abs(Ao + Ai - A).max() == 0.0
+    rg = mg.block_ranges(arr[0], arr[1], three)
+    owner = np.repeat(np.arange(3), np.diff(three))
+    C = A.tocoo()
+    cross = owner[C.row] != owner[C.col]
+    assert cross.any()
+    Ao = sp.csr_matrix((C.data * cross, (C.row, C.col)), shape=A.shape)
+    rhs = np.empty(n)
+    mg.cross_residual(*arr, *rg, x_start, b, rhs)
+    np.testing.assert_allclose(rhs, b - Ao @ x_start, rtol=1e-13, atol=1e-13 * np.abs(b).max())
     for plain, hybrid in ((mg._gs_forward, mg._hgs_forward), (mg._gs_backward, mg._hgs_backward)):
-        rhs = b - Ao @ x_start
         x = x_start.copy()
-        hybrid(*inside, x, rhs, three)
+        hybrid(*arr, *rg, x, rhs, three)
         for lo, hi in zip(three[:-1], three[1:]):
             blk = A[lo:hi, lo:hi].tocsr()
             xb = x_start[lo:hi].copy()

@@ -53,20 +53,21 @@ _gs_backward = _make_sweep(False)
 
 def _make_block_sweep(forward: bool):
     """One hybrid Gauss-Seidel sweep over the row blocks [bounds[k], bounds[k + 1]), the blocks
-    on all threads, on the within-block part of the matrix (`split_blocks`), with c the
-    across-block part times x from before the sweep moved to the right-hand side (`rhs` =
-    b - c), so the result does not depend on the threads' timing. Forward, it is
-    x <- x + (D + L_b)^-1 (b - A x) with L_b the strictly lower part of A within the blocks;
-    backward, (D + U_b) = (D + L_b)^T for a symmetric A: the backward sweep is the forward
-    one's adjoint, so the V-cycle with a forward sweep before and a backward one after stays
-    symmetric, as CG needs. It converges where (D + L_b) + (D + L_b)^T - A = D - (the
-    couplings across blocks) is positive definite, which weak diagonal dominance (the SPH
-    Laplacian's rows) gives. The row update is written out here as in `_make_sweep`: shared
-    as an inlined helper function, both sweeps ran 1.8 times slower (0.78 against 0.44 ms a
-    forward sweep on the dam break's system, session 19)."""
+    on all threads. Row i's couplings within its block are its entries first[i] to last[i]
+    (the columns sorted, `block_ranges`); those across blocks, times x from before the sweep,
+    are on the right-hand side already (`rhs` = b - c, `cross_residual`), so the result does
+    not depend on the threads' timing. Forward, it is x <- x + (D + L_b)^-1 (b - A x) with L_b
+    the strictly lower part of A within the blocks; backward, (D + U_b) = (D + L_b)^T for a
+    symmetric A: the backward sweep is the forward one's adjoint, so the V-cycle with a
+    forward sweep before and a backward one after stays symmetric, as CG needs. It converges
+    where (D + L_b) + (D + L_b)^T - A = D - (the couplings across blocks) is positive
+    definite, which weak diagonal dominance (the SPH Laplacian's rows) gives. The row update
+    is written out here as in `_make_sweep`: shared as an inlined helper function, both
+    sweeps ran 1.8 times slower (0.78 against 0.44 ms a forward sweep on the dam break's
+    system, session 19)."""
 
     @nb.njit(cache=True, parallel=True)
-    def sweep(Ap, Aj, Ax, x, rhs, bounds):
+    def sweep(Ap, Aj, Ax, first, last, x, rhs, bounds):
         for k in nb.prange(bounds.size - 1):
             lo = bounds[k]
             hi = bounds[k + 1]
@@ -74,7 +75,7 @@ def _make_block_sweep(forward: bool):
                 i = lo + t if forward else hi - 1 - t
                 rsum = 0.0
                 diag = 0.0
-                for q in range(Ap[i], Ap[i + 1]):
+                for q in range(first[i], last[i]):
                     j = Aj[q]
                     if j == i:
                         diag = Ax[q]
@@ -91,51 +92,42 @@ _hgs_backward = _make_block_sweep(False)
 
 
 @nb.njit(cache=True, parallel=True)
-def _split_count(Ap, Aj, owner, nin, noff):
-    for i in nb.prange(owner.size):
-        c = 0
-        for q in range(Ap[i], Ap[i + 1]):
-            if owner[Aj[q]] == owner[i]:
-                c += 1
-        nin[i] = c
-        noff[i] = Ap[i + 1] - Ap[i] - c
+def _ranges(Ap, Aj, bounds, first, last):
+    for k in nb.prange(bounds.size - 1):
+        lo = bounds[k]
+        hi = bounds[k + 1]
+        for i in range(lo, hi):
+            q = Ap[i]
+            e = Ap[i + 1]
+            while q < e and Aj[q] < lo:
+                q += 1
+            first[i] = q
+            while q < e and Aj[q] < hi:
+                q += 1
+            last[i] = q
+
+
+def block_ranges(Ap, Aj, bounds):
+    """(first, last): row i's entries with a column in its own block are first[i] to last[i],
+    for CSR arrays with each row's columns sorted."""
+    n = Ap.size - 1
+    first = np.empty(n, np.uint64)
+    last = np.empty(n, np.uint64)
+    _ranges(Ap, Aj, bounds, first, last)
+    return first, last
 
 
 @nb.njit(cache=True, parallel=True)
-def _split_fill(Ap, Aj, Ax, owner, ip, ij, ix, op, oj, ox):
-    for i in nb.prange(owner.size):
-        a = ip[i]
-        b = op[i]
-        for q in range(Ap[i], Ap[i + 1]):
-            j = Aj[q]
-            if owner[j] == owner[i]:
-                ij[a] = j
-                ix[a] = Ax[q]
-                a += 1
-            else:
-                oj[b] = j
-                ox[b] = Ax[q]
-                b += 1
-
-
-def split_blocks(Ap, Aj, Ax, bounds):
-    """The CSR arrays of A split into the couplings within the row blocks and those across
-    them (columns in the rows' order, indices unsigned as csr_arrays gives)."""
-    n = Ap.size - 1
-    owner = np.repeat(np.arange(bounds.size - 1, dtype=np.int64), np.diff(bounds))
-    nin = np.empty(n, np.int64)
-    noff = np.empty(n, np.int64)
-    _split_count(Ap, Aj, owner, nin, noff)
-    ip = np.zeros(n + 1, np.int64)
-    op = np.zeros(n + 1, np.int64)
-    np.cumsum(nin, out=ip[1:])
-    np.cumsum(noff, out=op[1:])
-    ij = np.empty(ip[-1], Aj.dtype)
-    oj = np.empty(op[-1], Aj.dtype)
-    ix = np.empty(ip[-1])
-    ox = np.empty(op[-1])
-    _split_fill(Ap, Aj, Ax, owner, ip, ij, ix, op, oj, ox)
-    return (ip.view(np.uint64), ij, ix), (op.view(np.uint64), oj, ox)
+def cross_residual(Ap, Aj, Ax, first, last, x, b, out):
+    """out = b - (the couplings across blocks) x: each row's entries outside first[i] to
+    last[i], summed in the row's order."""
+    for i in nb.prange(out.size):
+        s = 0.0
+        for q in range(Ap[i], first[i]):
+            s += Ax[q] * x[Aj[q]]
+        for q in range(last[i], Ap[i + 1]):
+            s += Ax[q] * x[Aj[q]]
+        out[i] = b[i] - s
 
 
 @nb.njit(cache=True, inline="always")
@@ -199,7 +191,8 @@ class VCycle:
     ppe.PressureSolver has). With `blocks` > 1 the levels of at least `block_rows` rows are
     smoothed by hybrid Gauss-Seidel over that many row blocks (the module's docstring; default
     PARALLEL_ROWS); the smaller levels as pyamg does. `reuse`: an earlier VCycle whose levels
-    with the same matrix objects keep its block split."""
+    with the same matrix objects keep its block ranges. A blocked level's matrix has its
+    columns sorted in place (scipy's sort_indices) where they were not."""
 
     def __init__(self, ml, blocks: int = 1, block_rows: int | None = None, reuse=None):
         self.ml = ml
@@ -209,16 +202,19 @@ class VCycle:
         self.bounds = [np.linspace(0, n, blocks + 1).astype(np.int64)
                        if blocks > 1 and n >= max(block_rows, blocks) else None
                        for n in self.n]
+        for L, bd in zip(lv[:-1], self.bounds):
+            if bd is not None and not L.A.has_sorted_indices:
+                L.A.sort_indices()  # the block ranges need each row's columns in order
         self.A = [csr_arrays(L.A) for L in lv[:-1]]
-        self.split = []
+        self.ranges = []
         for k, (a, bd) in enumerate(zip(self.A, self.bounds)):
             shared = (reuse is not None and k < len(reuse.ml.levels) - 1
                       and reuse.ml.levels[k].A is lv[k].A
                       and (reuse.bounds[k] is None) == (bd is None))
             if shared:
-                self.split.append(reuse.split[k])
+                self.ranges.append(reuse.ranges[k])
             else:
-                self.split.append(split_blocks(*a, bd) if bd is not None else None)
+                self.ranges.append(block_ranges(a[0], a[1], bd) if bd is not None else None)
         self.R = [csr_arrays(L.R) for L in lv[:-1]]
         self.P = [csr_arrays(L.P) for L in lv[:-1]]
         self.ops = [products(n) for n in self.n]
@@ -254,7 +250,7 @@ class VCycle:
             if self.bounds[lvl] is None:
                 _gs_forward(*self.A[lvl], x, bl)
             else:  # x = 0: nothing across the blocks
-                _hgs_forward(*self.split[lvl][0], x, bl, self.bounds[lvl])
+                _hgs_forward(*self.A[lvl], *self.ranges[lvl], x, bl, self.bounds[lvl])
             residual(*self.A[lvl], x, bl, r)
             matvec(*self.R[lvl], r, bs[lvl + 1])
         xs[last][:] = self.ml.coarse_solver(self.ml.levels[-1].A, bs[last])
@@ -264,6 +260,6 @@ class VCycle:
                 _gs_backward(*self.A[lvl], xs[lvl], bs[lvl])
             else:
                 rhs = self.r[lvl]
-                self.ops[lvl][0](*self.split[lvl][1], xs[lvl], bs[lvl], rhs)
-                _hgs_backward(*self.split[lvl][0], xs[lvl], rhs, self.bounds[lvl])
+                cross_residual(*self.A[lvl], *self.ranges[lvl], xs[lvl], bs[lvl], rhs)
+                _hgs_backward(*self.A[lvl], *self.ranges[lvl], xs[lvl], rhs, self.bounds[lvl])
         return x0

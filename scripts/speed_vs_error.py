@@ -232,6 +232,14 @@ NOTES = [  # what the rows' dates alone do not say; kept here so a re-run keeps 
     "0.74, 0.02 3.49, 0.01 21.01 s per simulated second. ISPH against WCSPH, rows of this "
     "session (ISPH at dx 0.01 23 and 56 minutes after WCSPH): dam_break 1.55x (0.04), 1.43x "
     "(0.02), 1.50x (0.01); wave_tank 10.5x (0.02), 10.6x (0.01).",
+    "Session 19 (2026-12-14 14:54 - 14:59 UTC, alone on the cores): the dam_break rows of both "
+    "schemes (`--only dam_break --again`), ISPH with the session's two-block Gauss-Seidel "
+    "sweeps and the finest AMG level given each new system (amg.md, session 19). The machine "
+    "ran faster than in session 17, and WCSPH gained more from it than ISPH did: WCSPH "
+    "3.15 / 18.20 / 134.48 s per simulated second (6.20 / 27.39 / 203.71 in session 17), ISPH "
+    "2.03 / 13.50 / 105.05 (4.01 / 19.17 / 135.71). ISPH against WCSPH, rows of this session: "
+    "1.55x (0.04), 1.35x (0.02), 1.28x (0.01), at the same errors as session 17 (ISPH 16.78, "
+    "17.74, 18.79%; WCSPH 15.36, 17.61, 18.89%). The wave_tank rows were not re-run.",
 ]
 
 

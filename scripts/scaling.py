@@ -90,6 +90,18 @@ NOTES = [  # what the table alone does not say; kept here so a re-run keeps it
     "(isph_profile.md, session 16), which holds 20 bytes a pair (19 pairs a particle here) "
     "and raised the marginal memory to 2,031-2,800 bytes a particle; ISPH's cost per "
     "particle-step now grows 19% from 3e5 to 1e6 particles, WCSPH's 2%.",
+    "Re-measured 2026-12-14 15:05-15:09 UTC (session 19), alone on the cores, with the "
+    "session's two-block Gauss-Seidel sweeps and the finest AMG level given each new system "
+    "(amg.md, session 19), on a machine faster than in session 16: WCSPH 0.188-0.297 us a "
+    "particle-step; ISPH 1.52-1.91 us up to 1e5 particles (about half of session 16's 3.1-3.3), "
+    "2.45 at 3e5 and 3.23 at 1e6. **ISPH's cost per particle-step now bends: +96% from 1e5 to "
+    "1e6**, and the assembly of the pressure matrix takes most of it (13% of the step at 1e5, "
+    "33% at 1e6: 0.21 -> 1.07 us a particle). The code before the session (0ed38f4, a git "
+    "worktree, `--sizes 1e6 --schemes isph`, 15:09-15:12 UTC) made 3.49 us at 1e6 with the "
+    "assembly 21% of it (0.73 us), against session 16's 9%: the assembly's bend was there "
+    "before this session's changes and grows with them (a suspect: the fine-level update keeps "
+    "the last step's matrix, about 200 MB at 1e6, alive through the next assembly); not yet "
+    "explained or fixed (issue 6).",
 ]
 
 

@@ -287,6 +287,28 @@ def _coarse_solver(ml):
     return ml
 
 
+def _hierarchy(mats, old_levels, coarse_solver=None):
+    """A pyamg MultilevelSolver on the level matrices `mats` with the interpolation P and
+    restriction R of `old_levels`, the symmetric smoothers, and `coarse_solver` (a new
+    CoarseSolve, factored now, when None): what a refresh and a fine-level update share."""
+    from pyamg.multilevel import MultilevelSolver
+    from pyamg.relaxation.smoothing import change_smoothers
+    levels = []
+    for k, Ak in enumerate(mats):
+        lv = MultilevelSolver.Level()
+        lv.A = Ak
+        if k < len(mats) - 1:
+            lv.P, lv.R = old_levels[k].P, old_levels[k].R
+        levels.append(lv)
+    ml = MultilevelSolver(levels)
+    if coarse_solver is None:
+        _coarse_solver(ml)
+    else:
+        ml.coarse_solver = coarse_solver
+    change_smoothers(ml, SMOOTHING["presmoother"], SMOOTHING["postsmoother"])
+    return ml
+
+
 class SolveFailed(RuntimeError):
     """The pressure solve did not converge, even with a fresh hierarchy and the fallback."""
 
@@ -394,26 +416,16 @@ class PressureSolver:
         A_l, the same smoothers)."""
         import time
 
-        from pyamg.multilevel import MultilevelSolver
-        from pyamg.relaxation.smoothing import change_smoothers
-
         from .galerkin import galerkin_product
         t0 = time.perf_counter()
-        levels = []
-        Ak = A
+        mats = [A]
         for old in self.ml.levels[:-1]:
-            lv = MultilevelSolver.Level()
-            lv.A, lv.P, lv.R = Ak, old.P, old.R
-            levels.append(lv)
+            Ak = mats[-1]
             if old.R.format == old.P.format == Ak.format == "csr":
-                Ak = galerkin_product(old.R, Ak, old.P)
+                mats.append(galerkin_product(old.R, Ak, old.P))
             else:
-                Ak = (old.R @ Ak @ old.P).tocsr()
-        lv = MultilevelSolver.Level()
-        lv.A = Ak
-        levels.append(lv)
-        ml = _coarse_solver(MultilevelSolver(levels))
-        change_smoothers(ml, SMOOTHING["presmoother"], SMOOTHING["postsmoother"])
+                mats.append((old.R @ Ak @ old.P).tocsr())
+        ml = _hierarchy(mats, self.ml.levels)
         self.refreshed = self.current = ml
         self.M = vcycle(ml, self.blocks)
         t = time.perf_counter() - t0
@@ -432,20 +444,9 @@ class PressureSolver:
         levels, the same smoothers)."""
         import time
 
-        from pyamg.multilevel import MultilevelSolver
-        from pyamg.relaxation.smoothing import change_smoothers
         t0 = time.perf_counter()
         base = self.current
-        levels = []
-        for k, old in enumerate(base.levels):
-            lv = MultilevelSolver.Level()
-            lv.A = A if k == 0 else old.A
-            if k < len(base.levels) - 1:
-                lv.P, lv.R = old.P, old.R
-            levels.append(lv)
-        ml = MultilevelSolver(levels)
-        ml.coarse_solver = base.coarse_solver
-        change_smoothers(ml, SMOOTHING["presmoother"], SMOOTHING["postsmoother"])
+        ml = _hierarchy([A] + [L.A for L in base.levels[1:]], base.levels, base.coarse_solver)
         self.current = ml
         self.M = vcycle(ml, self.blocks, reuse=getattr(self.M, "cycle", None))
         self.stats["setup_time"] += time.perf_counter() - t0

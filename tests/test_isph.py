@@ -82,6 +82,34 @@ def test_system_symmetric_positive_definite(system):
     assert np.all(A[ident].getnnz(axis=1) == 1)
 
 
+def test_assembly_into_pooled_arrays_is_the_same_matrix_and_spares_a_live_one(system):
+    """With an ArrayPool the matrix is the plain assembly's to the bit, in 32-bit indices; a
+    matrix still held keeps its values while the next ones are assembled, and the arrays of
+    one let go are filled again instead of fresh ones."""
+    from sphsim.buffers import ArrayPool
+    s, parts, code = system
+    pr = pair_list(parts.x, parts.y, s.cell, s.cell_start, s.grid, s.h, "quartic")
+    g = (np.full(parts.n, 100.0), np.full(parts.n, -9810.0))
+    plain = system_matrix(parts, code, pr, s.h, *g, np.zeros(parts.n), np.zeros(parts.n))
+    assert plain.indices.dtype == plain.indptr.dtype == np.int32
+    pool = ArrayPool()
+    first = system_matrix(parts, code, pr, s.h, *g, np.zeros(parts.n), np.zeros(parts.n), pool)
+    kept = first.copy()
+    code2 = code.copy()
+    code2[np.flatnonzero(code == UNKNOWN_FLUID)[::3]] = DIRICHLET
+    second = system_matrix(parts, code2, pr, s.h, *g, np.zeros(parts.n), np.zeros(parts.n),
+                           pool)
+    assert not np.shares_memory(first.data, second.data)
+    assert abs(first - kept).max() == 0.0 and abs(first - plain).max() == 0.0
+    assert second.nnz < first.nnz
+    where = first.data.ctypes.data  # the address: a name for the array would hold it
+    del first
+    third = system_matrix(parts, code, pr, s.h, *g, np.zeros(parts.n), np.zeros(parts.n), pool)
+    assert third.data.ctypes.data == where
+    assert abs(third - plain).max() == 0.0
+    assert np.array_equal(third.indices, plain.indices)
+
+
 @pytest.mark.parametrize("grad", [(0.0, -9810.0), (3000.0, 1000.0)])
 def test_linear_pressure_solves_its_consistent_system(system, grad):
     """With the consistency term, any linear field is the exact solution of a zero source:

@@ -55,6 +55,7 @@ import time
 
 import numpy as np
 
+from ..buffers import ArrayPool
 from ..damping import apply_layers
 from ..health import Diagnosis
 from ..neighbours import PairBuffer, pair_list
@@ -120,6 +121,7 @@ class ISPH:
         self.opts = so.isph
         self.kernel = so.kernel
         self.pair_bufs = (PairBuffer(), PairBuffer())  # at x^n, after shifting
+        self.matrix_pool = ArrayPool()
         self.grid = scene.grid
         self.h = case.h
         self.dx = so.dx
@@ -291,7 +293,7 @@ class ISPH:
                 self.ksum0 = float(np.median(ksum[deep])) if deep.any() else 1.0
             src[deep] += o.density_invariant * (ksum[deep] / self.ksum0 - 1.0) / dt**2
         b[ids[inner]] = src[inner]
-        A = system_matrix(parts, code, pr, h, gpx, gpy, pn, b)
+        A = system_matrix(parts, code, pr, h, gpx, gpy, pn, b, self.matrix_pool)
         t0 = self._tick("assembly", t0)
 
         setup0 = self.pressure.stats["setup_time"]

@@ -137,7 +137,7 @@ def _sort_row(cols, vals, s, e, key, tmp):
             vals[b + 1] = v
         return
     for a in range(m):
-        key[a] = (cols[s + a] << ROW_BITS) | a
+        key[a] = (np.int64(cols[s + a]) << ROW_BITS) | a
         tmp[a] = vals[s + a]
     for a in range(1, m):
         c = key[a]
@@ -153,7 +153,43 @@ def _sort_row(cols, vals, s, e, key, tmp):
 
 
 @nb.njit(cache=True, parallel=True)
-def assemble_system(x, y, m, rho, code, order, start, jj, pf, h, gx, gy, pd, rhs):
+def _row_starts(code, order, start, jj):
+    """Row pointer of the pressure system (rows by `order`): one entry for the diagonal and one
+    for each neighbour with an unknown of its own."""
+    n = code.size
+    count = np.zeros(n + 1, np.int64)
+    for i in nb.prange(n):
+        k = 1
+        if code[i] >= 0:
+            for q in range(start[i], start[i + 1]):
+                if code[jj[q]] >= 0:
+                    k += 1
+        count[order[i] + 1] = k
+    return np.cumsum(count)
+
+
+@nb.njit(cache=True, parallel=True)
+def _fill_system(x, y, m, rho, code, order, start, jj, pf, h, gx, gy, pd, rhs, indptr, cols,
+                 vals):
+    n = x.size
+    eta2 = 0.01 * h * h
+    for i in nb.prange(n):
+        key = np.empty(1 << ROW_BITS, np.int64)
+        tmp = np.empty(1 << ROW_BITS)
+        r = order[i]
+        s = indptr[r]
+        if code[i] >= 0:
+            diag, b, k = _system_row(i, x, y, m, rho, code, order, start, jj, pf, eta2, gx, gy,
+                                     pd, cols, vals, s)
+            rhs[r] += b
+        else:
+            diag, k = 1.0, s
+        cols[k] = r
+        vals[k] = diag
+        _sort_row(cols, vals, s, k + 1, key, tmp)
+
+
+def assemble_system(x, y, m, rho, code, order, start, jj, pf, h, gx, gy, pd, rhs, pool=None):
     """Assembly of the ISPH pressure system over all particles, rows and columns numbered by
     `order` (the particle id, so the numbering does not change when the arrays are re-sorted
     and an AMG hierarchy stays valid from one step to the next).
@@ -176,43 +212,37 @@ def assemble_system(x, y, m, rho, code, order, start, jj, pf, h, gx, gy, pd, rhs
     the last step; wall rows take G = rho (g - a_w) (a_w the wall's acceleration), which makes
     them a discrete Neumann condition p_w - p_j = rho (g - a_w) . x_wj: the wall pressure
     continues the fluid's with the hydrostatic and inertial gradient, as Adami et al. (2012)
-    extrapolate it in WCSPH."""
-    n = x.size
-    eta2 = 0.01 * h * h
-    count = np.zeros(n + 1, np.int64)
-    for i in nb.prange(n):
-        k = 1
-        if code[i] >= 0:
-            for q in range(start[i], start[i + 1]):
-                if code[jj[q]] >= 0:
-                    k += 1
-        count[order[i] + 1] = k
-    indptr = np.cumsum(count)
-    cols = np.empty(indptr[-1], np.int64)
-    vals = np.empty(indptr[-1])
-    for i in nb.prange(n):
-        key = np.empty(1 << ROW_BITS, np.int64)
-        tmp = np.empty(1 << ROW_BITS)
-        r = order[i]
-        s = indptr[r]
-        if code[i] >= 0:
-            diag, b, k = _system_row(i, x, y, m, rho, code, order, start, jj, pf, eta2, gx, gy,
-                                     pd, cols, vals, s)
-            rhs[r] += b
-        else:
-            diag, k = 1.0, s
-        cols[k] = r
-        vals[k] = diag
-        _sort_row(cols, vals, s, k + 1, key, tmp)
+    extrapolate it in WCSPH.
+
+    The arrays come from `pool` (a buffers.ArrayPool) when given: a solver that assembles
+    every step then refills the arrays of a matrix it no longer holds instead of taking fresh
+    pages."""
+    indptr = _row_starts(code, order, start, jj)
+    # 32-bit indices where they fit, as scipy and pyamg keep them: scipy would otherwise scan
+    # and copy 64-bit ones into a second array at every step (at 1e6 particles, 37 million
+    # entries)
+    idx = np.int32 if max(indptr[-1], x.size) <= np.iinfo(np.int32).max else np.int64
+    nnz = int(indptr[-1])
+    if pool is None:
+        indptr = indptr.astype(idx, copy=False)
+        cols, vals = np.empty(nnz, idx), np.empty(nnz)
+    else:
+        ip = pool.take("indptr", indptr.size, idx)
+        ip[:] = indptr
+        indptr = ip
+        cols, vals = pool.take("indices", nnz, idx), pool.take("data", nnz, np.float64)
+    _fill_system(x, y, m, rho, code, order, start, jj, pf, h, gx, gy, pd, rhs, indptr, cols,
+                 vals)
     return indptr, cols, vals
 
 
-def system_matrix(parts, code, pairs, h, gx, gy, pd, rhs):
+def system_matrix(parts, code, pairs, h, gx, gy, pd, rhs, pool=None):
     """The ISPH pressure matrix (scipy CSR, rows by particle id) over the pairs of
     neighbours.pair_list; see `assemble_system`."""
     n = parts.n
     indptr, cols, vals = assemble_system(parts.x, parts.y, parts.m, parts.rho, code, parts.id,
-                                         pairs.start, pairs.j, pairs.f, h, gx, gy, pd, rhs)
+                                         pairs.start, pairs.j, pairs.f, h, gx, gy, pd, rhs,
+                                         pool)
     A = sp.csr_matrix((vals, cols, indptr), shape=(n, n))
     A.has_sorted_indices = True
     return A

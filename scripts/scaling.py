@@ -102,6 +102,24 @@ NOTES = [  # what the table alone does not say; kept here so a re-run keeps it
     "before this session's changes and grows with them (a suspect: the fine-level update keeps "
     "the last step's matrix, about 200 MB at 1e6, alive through the next assembly); not yet "
     "explained or fixed (issue 6).",
+    "Session 20 (2026-12-14 16:40-16:43 UTC, `--schemes isph`, alone; the WCSPH rows are "
+    "session 19's): **the bend was fresh memory, not arithmetic.** Timing the assembly's "
+    "parts at 1e6 particles (out/s20/asm_bench.py, a throw-away script): filling the matrix "
+    "into arrays just allocated took 1.6-1.9 s, refilling arrays already touched 0.11-0.15 s; "
+    "the process spent 45 s in the kernel for 20 s of user time. Each new page is faulted and "
+    "zeroed on first touch, and this machine (a Firecracker VM that hands freed memory back to "
+    "its host) pays a host fault on top: touching 1 GB of fresh numpy memory took 14.5 s, "
+    "rewriting it 0.14 s. scipy also scanned and copied the 64-bit column indices into 32-bit "
+    "ones at every step. The matrix is now assembled in 32-bit indices into arrays of a pool "
+    "(sphsim/buffers.py) that are reused once no matrix or hierarchy holds them (three per "
+    "array in steady state): at 1e6 the assembly fell from 1.64 s to 0.14-0.18 s a step and "
+    "the step from 3.1 s to 1.5-1.7 s (out/s20/asm_steps.py). ISPH now costs 1.43-2.34 us a "
+    "particle-step from 1e4 to 1e6: +25% from 1e5 to 1e6 (was +96%). What grows is the "
+    "pressure solve, 0.41 -> 0.68 us a particle at 6.8-7.0 CG iterations a step, with the "
+    "fine matrix (12 bytes an entry, 37 entries a row, 450 MB at 1e6) streamed about five "
+    "times an iteration, past the 480 MB L3 from 3e5 particles on: memory bandwidth, which "
+    "a smaller matrix (32-bit values in the preconditioner) would ease; not done. The 1e4 row "
+    "(2.34 us) is the noisiest of the table: 0.94 s of timed loop.",
 ]
 
 

@@ -55,10 +55,20 @@ class RunResult:
         return self.steps / self.wall if self.wall > 0 else float("nan")
 
 
+SOLVE_SETTINGS = ("amg", "smoother_blocks", "max_iterations", "rebuild", "rebuild_factor",
+                  "rebuild_every", "refresh", "fine_update")
+"""solver.isph keys that set how the pressure system is solved, not the system or its
+tolerance: a run may be resumed with other values (another preconditioner after a failed
+solve, as the diagnosis suggests; a setting that a newer sphsim adds)."""
+
+
 def _resume_key(case: Case) -> str:
-    """What must match between a run and its resumption: all but end time and output schedule."""
+    """What must match between a run and its resumption: all but the end time, the output
+    schedule and the pressure solver's settings (SOLVE_SETTINGS)."""
     d = case.model_dump(mode="json")
     d["solver"].pop("end_time")
+    for k in SOLVE_SETTINGS:
+        d["solver"]["isph"].pop(k, None)
     d.pop("output")
     return repr(d)
 
@@ -97,7 +107,9 @@ class Simulation:
             arrays, tags, meta = read_checkpoint(self.ckpt_path)
             if meta.get("resume_key") != _resume_key(case):
                 raise CaseError(f"cannot resume: checkpoint {self.ckpt_path} was written for a "
-                                "different case (only solver.end_time and output.* may change)")
+                                "different case (only solver.end_time, output.* and the pressure "
+                                "solver's settings solver.isph."
+                                f"{{{','.join(SOLVE_SETTINGS)}}} may change)")
             parts = Particles.from_state(arrays, tags)
             self.state = State(parts, float(meta["t"]), int(meta["step"]), float(meta["dt"]))
             self.next = {k: float(meta[f"next_{k}"]) for k in ("snapshot", "series", "checkpoint")}

@@ -88,6 +88,24 @@ def test_resume_refuses_other_case(tmp_path):
         Simulation(other, resume=True)
 
 
+def test_resume_takes_other_pressure_solver_settings_not_another_tolerance(tmp_path):
+    """The pressure solver's settings (simulation.SOLVE_SETTINGS) may change on resuming, as
+    the diagnosis of a failed solve suggests another preconditioner; its tolerance, which
+    changes the answer, may not."""
+    out = tmp_path / "r.nc"
+    base = [f"output.path={out}", *COARSE, "solver.scheme=isph"]
+    Simulation(load_case(CASES / "dam_break.yaml", [*base, "solver.end_time=0.05"])).run()
+    other = load_case(CASES / "dam_break.yaml", [
+        *base, "solver.end_time=0.1", "solver.isph.amg=smoothed_aggregation",
+        "solver.isph.smoother_blocks=1", "solver.isph.fine_update=false"])
+    res = Simulation(other, resume=True).run()
+    assert res.t >= 0.1 - 1e-12
+    tighter = load_case(CASES / "dam_break.yaml", [*base, "solver.end_time=0.15",
+                                                   "solver.isph.rtol=1e-8"])
+    with pytest.raises(CaseError, match="different case"):
+        Simulation(tighter, resume=True)
+
+
 def test_run_survives_a_reader_holding_the_file(tmp_path):
     """A user's xarray session (with HDF5 file locking on) holding the result open must not
     stop the run, which opens the file for every write."""

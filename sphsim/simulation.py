@@ -62,13 +62,15 @@ tolerance: a run may be resumed with other values (another preconditioner after 
 solve, as the diagnosis suggests; a setting that a newer sphsim adds)."""
 
 
-def _resume_key(case: Case) -> str:
+def _resume_key(case: Case, solve_settings: bool = False) -> str:
     """What must match between a run and its resumption: all but the end time, the output
-    schedule and the pressure solver's settings (SOLVE_SETTINGS)."""
+    schedule and the pressure solver's settings (SOLVE_SETTINGS). With `solve_settings`, the
+    key of the checkpoints written before 081b3be, which kept those settings in."""
     d = case.model_dump(mode="json")
     d["solver"].pop("end_time")
-    for k in SOLVE_SETTINGS:
-        d["solver"]["isph"].pop(k, None)
+    if not solve_settings:
+        for k in SOLVE_SETTINGS:
+            d["solver"]["isph"].pop(k, None)
     d.pop("output")
     return repr(d)
 
@@ -105,7 +107,8 @@ class Simulation:
         self.resumed = resume
         if resume:
             arrays, tags, meta = read_checkpoint(self.ckpt_path)
-            if meta.get("resume_key") != _resume_key(case):
+            if meta.get("resume_key") not in (_resume_key(case),
+                                              _resume_key(case, solve_settings=True)):
                 raise CaseError(f"cannot resume: checkpoint {self.ckpt_path} was written for a "
                                 "different case (only solver.end_time, output.* and the pressure "
                                 "solver's settings solver.isph."

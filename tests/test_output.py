@@ -104,6 +104,19 @@ def test_resume_takes_other_pressure_solver_settings_not_another_tolerance(tmp_p
                                                    "solver.isph.rtol=1e-8"])
     with pytest.raises(CaseError, match="different case"):
         Simulation(tighter, resume=True)
+    # a checkpoint of an older sphsim, whose key held the solver settings, still resumes
+    from sphsim.simulation import _resume_key
+    ck = checkpoint_path(out)
+    with np.load(ck) as z:
+        data = {k: z[k] for k in z.files}
+    data["meta_resume_key"] = np.asarray(_resume_key(other, solve_settings=True))
+    with open(ck, "wb") as f:
+        np.savez(f, **data)
+    later = load_case(CASES / "dam_break.yaml", [*base, "solver.end_time=0.15",
+                                                 "solver.isph.amg=smoothed_aggregation",
+                                                 "solver.isph.smoother_blocks=1",
+                                                 "solver.isph.fine_update=false"])
+    assert Simulation(later, resume=True).run().t >= 0.15 - 1e-12
 
 
 def test_run_survives_a_reader_holding_the_file(tmp_path):

@@ -1,0 +1,126 @@
+"""Resolution study of a sway curve: a22' and b22' at three resolutions (dx, dx/2, dx/4) per
+omega', the order they converge at, the values Richardson-extrapolated to dx -> 0 with the
+grid convergence index of the finest (sphsim/post/convergence.py, Celik et al. 2008), against
+the potential flow. It tells the numerical error of the finest run from what is left at
+dx -> 0 (the physics the potential flow lacks, such as separation at the corners, or an error
+that does not shrink with dx).
+
+    python scripts/sway_convergence.py OUT.md COARSE.csv MEDIUM.csv FINE.csv [--circle]
+        [--note TEXT] [--made COMMAND]
+
+Each CSV is a `sphsim sweep` table or, as PATH#RUN, the rows of one run of a table that
+scripts/sway_sweep_report.py wrote. Writes OUT.md, OUT.csv and OUT.png.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from sphsim import potential as pt  # noqa: E402
+from sphsim.post.convergence import richardson  # noqa: E402
+from sway_sweep_report import read  # noqa: E402
+
+
+def _fmt(v, spec=".3f"):
+    return "-" if v is None or not math.isfinite(v) else format(v, spec)
+
+
+def main(argv):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out = Path(argv[0])
+    circle = "--circle" in argv
+    notes = [argv[i + 1] for i, a in enumerate(argv) if a == "--note"]
+    made = [argv[i + 1] for i, a in enumerate(argv) if a == "--made"]
+    skip = {i + 1 for i, a in enumerate(argv) if a in ("--note", "--made")}
+    paths = [a for i, a in enumerate(argv[1:], 1) if i not in skip and not a.startswith("--")]
+    if len(paths) != 3:
+        raise SystemExit("give three sweep tables: coarse, medium, fine")
+    runs = [{round(float(r["omega_prime"]), 6): r for r in read(p)} for p in paths]
+    omegas = sorted(set(runs[0]) & set(runs[1]) & set(runs[2]))
+    if not omegas:
+        raise SystemExit("the three tables share no omega'")
+    section = pt.circle(0.2, 128) if circle else pt.rectangle(0.4, 0.2, 120)
+
+    head = ("| omega' | coef. | coarse | medium | fine | order p | dx -> 0 | GCI (fine) | "
+            "potential | fine - pot. | dx->0 - pot. | status |")
+    lines = [f"# Resolution study of the sway coefficients: "
+             f"{'half-immersed circle' if circle else 'rectangle B/T = 2'}", "",
+             "Made by `" + (made[0] if made else "python scripts/sway_convergence.py "
+                            + " ".join(argv)) + "`.", "",
+             "Three resolutions at a refinement ratio of 2 (coarse, medium, fine: the tables "
+             + ", ".join(f"`{p}`" for p in paths) + "). Order p = ln(e32 / e21) / ln 2 with "
+             "e21 = f(medium) - f(fine), e32 = f(coarse) - f(medium); the dx -> 0 value is "
+             "(2^p f(fine) - f(medium)) / (2^p - 1); GCI = 1.25 |e21| / (2^p - 1) is the band "
+             "about the fine value that the remaining numerical error is estimated to lie in "
+             "(Celik et al. 2008, absolute here because a' passes through zero). "
+             "'oscillatory' or 'diverging': the three values do not converge monotonically, "
+             "and no limit is given; nor where the medium and fine values differ by less than "
+             "their cycle-to-cycle scatter (combined in quadrature). Potential flow: Frank close-fit, deep water "
+             "(sphsim/potential.py).", ""]
+    lines += [f"- {n}" for n in notes]
+    lines += ["", head, "|" + "---|" * (head.count("|") - 1)]
+    table = []
+    ext = {"a_prime": [], "b_prime": []}
+    for w in omegas:
+        ref = pt.curve(section, np.array([w]))[0]
+        for key, rkey in (("a_prime", "a22_prime"), ("b_prime", "b22_prime")):
+            f = [float(runs[k][w][key]) for k in range(3)]
+            res = richardson(*f)
+            noise = math.hypot(*(float(runs[k][w][f"{key}_scatter"] or 0.0) for k in (1, 2)))
+            if res.usable and abs(f[1] - f[2]) < noise:
+                res = replace(res, extrapolated=math.nan, gci=math.nan,
+                              status="medium - fine within the cycle scatter")
+            pot = float(ref[rkey])
+            ext[key].append((w, res.extrapolated if res.usable else math.nan, res.gci))
+            lines.append(
+                f"| {w:.2f} | {key[0]}' | {f[0]:.3f} | {f[1]:.3f} | {f[2]:.3f} | "
+                f"{_fmt(res.order, '.2f')} | {_fmt(res.extrapolated if res.usable else math.nan)} | "
+                f"{_fmt(res.gci if res.usable else math.nan)} | {pot:.3f}"
+                f"{' (irregular)' if ref['irregular'] else ''} | {f[2] - pot:+.3f} | "
+                f"{_fmt(res.extrapolated - pot if res.usable else math.nan, '+.3f')} | "
+                f"{res.status} |")
+            table.append({"omega_prime": w, "coefficient": key, "coarse": f[0], "medium": f[1],
+                          "fine": f[2], "order": res.order, "extrapolated": res.extrapolated,
+                          "gci": res.gci, "status": res.status, "potential": pot})
+
+    fig, ax = plt.subplots(1, 2, figsize=(12, 4.6))
+    wp = np.linspace(min(omegas) - 0.1, max(omegas) + 0.1, 121)
+    refc = pt.curve(section, wp)
+    for key, rkey, a in (("a_prime", "a22_prime", ax[0]), ("b_prime", "b22_prime", ax[1])):
+        for k, (name, mk) in enumerate((("coarse", "v"), ("medium", "s"), ("fine", "o"))):
+            a.plot(omegas, [float(runs[k][w][key]) for w in omegas], mk, mfc="none",
+                   label=f"sphsim {name}")
+        e = np.array(ext[key])
+        a.errorbar(e[:, 0], e[:, 1], yerr=e[:, 2], fmt="k*", capsize=3,
+                   label="dx -> 0 (Richardson, GCI band)")
+        a.plot(wp, [r[rkey] if not r["irregular"] else np.nan for r in refc], "k-", lw=1,
+               label="potential flow")
+        a.set_xlabel("omega' = omega sqrt(B / 2g)")
+        a.set_ylabel(key.replace("_prime", "22'"))
+        a.grid(alpha=0.3)
+    ax[0].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out.with_suffix(".png"), dpi=110)
+    with open(out.with_suffix(".csv"), "w", newline="") as fh:
+        wr = csv.DictWriter(fh, fieldnames=list(table[0]))
+        wr.writeheader()
+        wr.writerows(table)
+    out.write_text("\n".join(lines) + "\n")
+    print(f"wrote {out}, {out.with_suffix('.csv')}, {out.with_suffix('.png')}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

@@ -9,7 +9,7 @@ import pytest
 
 from sphsim.config import load_case
 from sphsim.post.result import open_result
-from sphsim.post.waves import harmonic_fit, wave_analysis
+from sphsim.post.waves import harmonic_fit, height_decay, wave_analysis
 from sphsim.simulation import Simulation
 from tests.conftest import CASES
 
@@ -128,3 +128,14 @@ def test_damping_layer_absorbs_the_wave_that_enters_it(tank):
         _, a, b, _ = harmonic_fit(t[m], s[f"eta_{j}"].values[m], 2 * math.pi)
         heights.append(2 * math.hypot(a[0], b[0]))
     assert heights[1] < 0.4 * heights[0], heights
+
+
+def test_height_decay_from_gauges_in_any_order():
+    # H = 0.05 * 0.97^(x / L): 3% a wave length; the last two gauges listed out of order, as
+    # the reflection pair is in the shallow case, must not shorten the span
+    L = 5.236
+    xs = [1.2, 3.818, 6.436, 9.054, 21.0, 20.5]
+    Hs = [0.05 * 0.97 ** (x / L) for x in xs]
+    decay, span = height_decay(xs, Hs, L)
+    assert decay == pytest.approx(0.03, rel=1e-9)
+    assert span == pytest.approx((21.0 - 1.2) / L)

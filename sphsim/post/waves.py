@@ -45,6 +45,14 @@ def zero_crossing(t, eta):
     return float(np.mean(heights)), float(np.mean(np.diff(tc)))
 
 
+def height_decay(xs, Hs, wavelength):
+    """(fractional height loss per wave length, span of the gauges in wave lengths) from an
+    exponential H = H0 exp(-alpha x) fitted to gauge heights in any order."""
+    xs = np.asarray(xs, float)
+    alpha = -np.polyfit(xs, np.log(np.asarray(Hs, float)), 1)[0]
+    return float(1 - math.exp(-alpha * wavelength)), float(np.ptp(xs) / wavelength)
+
+
 def reflection(xs, Z, k):
     """(K_r, |I|, |R|) from complex first-harmonic amplitudes Z at gauges xs."""
     xs = np.asarray(xs, float)
@@ -106,11 +114,8 @@ def wave_analysis(res, window=None) -> dict:
         first = far[0]
         out["first_gauge"] = {"x": first["x"], "H1": first["H1"], "H_error": first["H_error"]}
     if len(far) >= 3:
-        xs = np.array([r["x"] for r in far])
-        Hs = np.array([r["H1"] for r in far])
-        alpha = -np.polyfit(xs, np.log(Hs), 1)[0]
-        out["decay_per_wavelength"] = float(1 - math.exp(-alpha * wm.wavelength))
-        out["decay_span_wavelengths"] = float((xs[-1] - xs[0]) / wm.wavelength)
+        out["decay_per_wavelength"], out["decay_span_wavelengths"] = height_decay(
+            [r["x"] for r in far], [r["H1"] for r in far], wm.wavelength)
     near = [r for r in ok if r["x"] >= x_end - 2.01 * wm.wavelength]
     if len(near) >= 2:
         # Goda & Suzuki need simultaneous records with the reflected wave in them: one common

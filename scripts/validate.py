@@ -11,6 +11,12 @@ and writes wave_tank_isph.md (about an hour).
 and over 0.7-1.5 at dx = 0.01, the circle over 0.5-1.5 at dx = 0.02; about 70 minutes) and the
 submerged-circle check, and writes sway_sweep_rectangle.md, sway_sweep_circle.md (beside the
 sweeps at a fixed amplitude B / 20 of session 7, sway_sweep_*_b20.csv) and submerged.md.
+`--sway-convergence` runs the further resolutions of the resolution study (the rectangle at
+dx = 0.04 over omega' = 0.5-1.5 and at dx = 0.005 over 0.8-1.5, the circle at dx = 0.04 and 0.01
+over 0.7-1.5; about 70 minutes), copies their tables to docs/validation/sway_sweep_*_dx*.csv
+and writes sway_convergence.md and sway_convergence_circle.md (scripts/sway_convergence.py)
+with the dx = 0.02 and 0.01 sweeps of `--sway` (its tables in out/validate if there, else the
+ones in docs/validation).
 """
 
 from __future__ import annotations
@@ -200,8 +206,52 @@ def sway():
                    check=True)
 
 
+CONVERGENCE = {  # name: case, omega' range, dx
+    "rectangle_dx0.04": ("sway_rectangle", "0.5:1.5:0.1", "0.04"),
+    "rectangle_dx0.005": ("sway_rectangle", "0.8:1.5:0.1", "0.005"),
+    "circle_dx0.04": ("sway_circle", "0.7:1.5:0.1", "0.04"),
+    "circle_dx0.01": ("sway_circle", "0.7:1.5:0.1", "0.01"),
+}
+
+
+def sway_convergence():
+    """The resolution study of the sway curves (see the module docstring)."""
+    cmds = []
+    for name, (case, vary, dx) in CONVERGENCE.items():
+        cmd = SPHSIM + ["sweep", str(ROOT / "cases" / f"{case}.yaml"), "--vary",
+                        f"sway.omega_prime={vary}", "--set", "solver.scheme=isph", "--set",
+                        f"solver.dx={dx}", "--out", str(OUT / f"sweep_{name}")]
+        subprocess.run(cmd, check=True)
+        shutil.copy(OUT / f"sweep_{name}" / "sweep.csv", DOCS / f"sway_sweep_{name}.csv")
+        cmds.append(" ".join(["sphsim"] + cmd[3:]))
+
+    def medium(run, done, doc):
+        return str(done) if done.exists() else f"{DOCS / doc}#{run}"
+
+    script = [sys.executable, str(ROOT / "scripts" / "sway_convergence.py")]
+    rect = ["dx 0.04=" + str(DOCS / "sway_sweep_rectangle_dx0.04.csv"),
+            "dx 0.02=" + medium("ISPH dx 0.02", OUT / "sweep_rect" / "sweep.csv",
+                                "sway_sweep_rectangle.csv"),
+            "dx 0.01=" + medium("ISPH dx 0.01", OUT / "sweep_rect_dx0.01" / "sweep.csv",
+                                "sway_sweep_rectangle.csv"),
+            "dx 0.005=" + str(DOCS / "sway_sweep_rectangle_dx0.005.csv")]
+    subprocess.run(script + [str(DOCS / "sway_convergence.md"), *rect, "--made",
+                             "python scripts/validate.py --sway-convergence ("
+                             + "; ".join(cmds[:2]) + ")"], check=True)
+    circ = ["dx 0.04=" + str(DOCS / "sway_sweep_circle_dx0.04.csv"),
+            "dx 0.02=" + medium("ISPH dx 0.02", OUT / "sweep_circ" / "sweep.csv",
+                                "sway_sweep_circle.csv"),
+            "dx 0.01=" + str(DOCS / "sway_sweep_circle_dx0.01.csv")]
+    subprocess.run(script + [str(DOCS / "sway_convergence_circle.md"), *circ, "--circle",
+                             "--made", "python scripts/validate.py --sway-convergence ("
+                             + "; ".join(cmds[2:]) + ")"], check=True)
+
+
 if __name__ == "__main__":
-    if "--sway" in sys.argv:
+    if "--sway-convergence" in sys.argv:
+        OUT.mkdir(parents=True, exist_ok=True)
+        sway_convergence()
+    elif "--sway" in sys.argv:
         OUT.mkdir(parents=True, exist_ok=True)
         sway()
     elif "--isph-waves" in sys.argv:

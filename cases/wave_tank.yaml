@@ -1,7 +1,9 @@
 # Numerical wave tank: regular waves from a piston wavemaker, absorbed by a damping layer.
 # Depth h = 0.5 m, T = 1.0 s, H = 0.05 m (kh = 2.1, L = 1.51 m, H/L = 0.033); gauges from two
-# depths off the paddle every half wave length over four wave lengths, plus two gauges a
-# quarter wave length off the grid for the reflection analysis (Goda & Suzuki 1976).
+# depths off the paddle every half wave length over 3.5 wave lengths, plus two gauges a
+# quarter wave length off the grid for the reflection analysis (Goda & Suzuki 1976): the decay
+# fit spans 3.75 L (1.1-6.76 m), short of the four of issue 3, since the damping layer starts at
+# 6.9 m (docs/validation/waves.md, session 21).
 # Run:  sphsim run cases/wave_tank.yaml && sphsim postprocess wave_tank.nc
 # Cost: dx = 0.01 (H/dx = 5): about 45,000 particles, 100,000 steps, about 40 min on two cores
 #       (`sphsim check cases/wave_tank.yaml` prints the estimate). Reference: linear theory, Biesel.

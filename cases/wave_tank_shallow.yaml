@@ -1,6 +1,8 @@
 # Numerical wave tank in intermediate-to-shallow water: kh = 0.6 (T = 2.5 s, L = 5.24 m) in
-# h = 0.5 m, H = 0.05 m (H/L = 0.0095). Gauges every half wave length over four wave lengths
-# from two depths off the paddle, two extra gauges off that grid for the reflection analysis.
+# h = 0.5 m, H = 0.05 m (H/L = 0.0095). Gauges every half wave length over 3.5 wave lengths
+# from two depths off the paddle, two extra gauges off that grid for the reflection analysis:
+# the decay fit spans 3.78 L (1.2-21.0 m), short of four, since the damping layer starts at
+# 21.7 m (docs/validation/waves.md, session 21).
 # Run:  sphsim run cases/wave_tank_shallow.yaml && sphsim postprocess wave_tank_shallow.nc
 # Cost: dx = 0.01 (H/dx = 5): about 135,000 particles; `sphsim check` gives steps and time
 #       (hours with WCSPH on two cores). Reference: linear theory, Biesel.

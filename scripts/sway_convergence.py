@@ -16,7 +16,6 @@ OUT.csv and OUT.png.
 
 from __future__ import annotations
 
-import csv
 import math
 import sys
 from dataclasses import replace
@@ -30,7 +29,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from sphsim import potential as pt  # noqa: E402
 from sphsim.post.convergence import Richardson, richardson  # noqa: E402
-from sway_sweep_report import read  # noqa: E402
+from sway_sweep_report import parse, read, write  # noqa: E402
 
 
 def _rel(path):
@@ -52,13 +51,7 @@ def main(argv):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    out = Path(argv[0])
-    circle = "--circle" in argv
-    notes = [argv[i + 1] for i, a in enumerate(argv) if a == "--note"]
-    made = [argv[i + 1] for i, a in enumerate(argv) if a == "--made"]
-    skip = {i + 1 for i, a in enumerate(argv) if a in ("--note", "--made")}
-    sets = [a.split("=", 1) for i, a in enumerate(argv[1:], 1)
-            if "=" in a and i not in skip and not a.startswith("--")]
+    out, circle, notes, made, sets = parse(argv)
     if len(sets) < 3:
         raise SystemExit("give at least three sweep tables, LABEL=PATH, from coarse to fine")
     labels = [lab for lab, _ in sets]
@@ -137,14 +130,7 @@ def main(argv):
         a.set_ylabel(key.replace("_prime", "22'"))
         a.grid(alpha=0.3)
     ax[0].legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out.with_suffix(".png"), dpi=110)
-    with open(out.with_suffix(".csv"), "w", newline="") as fh:
-        wr = csv.DictWriter(fh, fieldnames=list(table[0]))
-        wr.writeheader()
-        wr.writerows(table)
-    out.write_text("\n".join(lines) + "\n")
-    print(f"wrote {out}, {out.with_suffix('.csv')}, {out.with_suffix('.png')}")
+    write(out, fig, table, lines)
 
 
 if __name__ == "__main__":

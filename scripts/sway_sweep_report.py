@@ -44,18 +44,35 @@ def _vugts_cells(vugts, w, ap, bp):
     return cells
 
 
-def main(argv):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    out = Path(argv[0])
-    circle = "--circle" in argv
+def parse(argv):
+    """(OUT, circle?, notes, made, [(LABEL, PATH), ...]) from the command line of this script
+    and of scripts/sway_convergence.py."""
     notes = [argv[i + 1] for i, a in enumerate(argv) if a == "--note"]
     made = [argv[i + 1] for i, a in enumerate(argv) if a == "--made"]
     skip = {i + 1 for i, a in enumerate(argv) if a in ("--note", "--made")}
     sets = [a.split("=", 1) for i, a in enumerate(argv[1:], 1)
             if "=" in a and i not in skip and not a.startswith("--")]
+    return Path(argv[0]), "--circle" in argv, notes, made, sets
+
+
+def write(out, fig, table, lines):
+    """OUT.png, OUT.csv (the rows of `table`) and OUT.md (`lines`)."""
+    fig.tight_layout()
+    fig.savefig(out.with_suffix(".png"), dpi=110)
+    with open(out.with_suffix(".csv"), "w", newline="") as f:
+        wr = csv.DictWriter(f, fieldnames=list(table[0]))
+        wr.writeheader()
+        wr.writerows(table)
+    out.write_text("\n".join(lines) + "\n")
+    print(f"wrote {out}, {out.with_suffix('.csv')}, {out.with_suffix('.png')}")
+
+
+def main(argv):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out, circle, notes, made, sets = parse(argv)
     section = pt.circle(0.2, 128) if circle else pt.rectangle(0.4, 0.2, 120)
     wp = np.linspace(0.3, 1.7, 141)
     ref = pt.curve(section, wp)
@@ -109,14 +126,7 @@ def main(argv):
             vw, vv = vugts[key]
             a.plot(vw, vv, "ks", mfc="none", label="Vugts (1968) experiments")
     ax[0].legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out.with_suffix(".png"), dpi=110)
-    with open(out.with_suffix(".csv"), "w", newline="") as f:
-        wr = csv.DictWriter(f, fieldnames=list(table[0]))
-        wr.writeheader()
-        wr.writerows(table)
-    out.write_text("\n".join(lines) + "\n")
-    print(f"wrote {out}, {out.with_suffix('.csv')}, {out.with_suffix('.png')}")
+    write(out, fig, table, lines)
 
 
 if __name__ == "__main__":

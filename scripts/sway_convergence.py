@@ -99,15 +99,13 @@ def main(argv):
                 res = Richardson(vals[have[-1]], math.nan, math.nan, math.nan,
                                  "fewer than three consecutive resolutions")
             fine = vals[have[-1]]
-            ext[key].append((w, res.extrapolated if res.usable else math.nan, res.gci))
+            lim, gci = (res.extrapolated, res.gci) if res.usable else (math.nan, math.nan)
+            ext[key].append((w, lim, res.gci))
             lines.append(
                 f"| {w:.2f} | {key[0]}' | " + " | ".join(_fmt(v) for v in vals) + " | "
-                f"{_fmt(res.order, '.2f')} | {_fmt(res.extrapolated if res.usable else math.nan)} | "
-                f"{_fmt(res.gci if res.usable else math.nan)} | {pot:.3f}"
+                f"{_fmt(res.order, '.2f')} | {_fmt(lim)} | {_fmt(gci)} | {pot:.3f}"
                 f"{' (irregular)' if ref['irregular'] else ''} | {fine - pot:+.3f} "
-                f"({(fine - pot) / pot:+.1%}) | "
-                f"{_fmt(res.extrapolated - pot if res.usable else math.nan, '+.3f')} | "
-                f"{res.status} |")
+                f"({(fine - pot) / pot:+.1%}) | {_fmt(lim - pot, '+.3f')} | {res.status} |")
             table.append({"omega_prime": w, "coefficient": key,
                           **{lab: v for lab, v in zip(labels, vals)}, "finest": labels[have[-1]],
                           "order": res.order, "extrapolated": res.extrapolated, "gci": res.gci,

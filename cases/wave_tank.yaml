@@ -1,23 +1,22 @@
 # Numerical wave tank: regular waves from a piston wavemaker, absorbed by a damping layer.
 # Depth h = 0.5 m, T = 1.0 s, H = 0.05 m (kh = 2.1, L = 1.51 m, H/L = 0.033); gauges from two
-# depths off the paddle every half wave length over 3.5 wave lengths, plus two gauges a
-# quarter wave length off the grid for the reflection analysis (Goda & Suzuki 1976): the decay
-# fit spans 3.75 L (1.1-6.76 m), short of the four of issue 3, since the damping layer starts at
-# 6.9 m (docs/validation/waves.md, session 21).
+# depths off the paddle every half wave length over 4 wave lengths (1.1-7.14 m; the damping
+# layer from 8.4 m), plus one a quarter wave length beyond (7.518 m) for the reflection
+# analysis (Goda & Suzuki 1976); the decay fit spans 4.24 L (docs/validation/waves.md,
+# session 22; the tank was 8.5 m with gauges over 3.75 L before).
 # Run:  sphsim run cases/wave_tank.yaml && sphsim postprocess wave_tank.nc
-# Cost: dx = 0.01 (H/dx = 5): about 45,000 particles, 100,000 steps, about 40 min on two cores
-#       (`sphsim check cases/wave_tank.yaml` prints the estimate). Reference: linear theory, Biesel.
-# ISPH: --set solver.scheme=isph takes 1,450 steps, about 13 min, and is closer to theory
-#       (docs/validation/wave_tank_isph.md against wave_tank.md).
+# Cost: dx = 0.01 (H/dx = 5): about 53,000 particles, 104,000 steps, about 70 min on two cores
+#       with WCSPH (`sphsim check cases/wave_tank.yaml` prints the estimate). Reference: linear
+#       theory, Biesel. ISPH (--set solver.scheme=isph): 1,450 steps, about 4.5 min alone.
 name: wave_tank
 description: piston wave tank, h = 0.5 m, T = 1 s, H = 0.05 m
 domain:
-  length: 8.5
+  length: 10.0
   height: 0.7
   walls: [right, bottom]
 fluid:
   - name: water
-    x: [0.0, 8.5]
+    x: [0.0, 10.0]
     y: [0.0, 0.5]
 wavemaker:
   type: piston
@@ -29,7 +28,11 @@ damping:
   r_max: 10.0
 physics:
   sound_speed_factor: 10.0
-  viscosity: {model: artificial, alpha: 0.01}
+  # wall_factor 0: no artificial viscosity between the water and the walls (paddle, bottom),
+  # where it acts as a no-slip viscosity alpha h c0 / 8. ISPH at dx = 0.01 in this tank:
+  # first gauge -0.6% (-2.2% with the factor 1), decay 0.74% per wave length (0.86%), K_r
+  # 0.014 (0.012); in the shallow case it halved the decay (docs/validation/waves.md, session 22).
+  viscosity: {model: artificial, alpha: 0.01, wall_factor: 0.0}
   density_diffusion: {enabled: true, delta: 0.1}
   # WCSPH: reference hydrostatic pressure out of the pair terms, its gradient reached 0.3 m
   # below the still level. At dx = 0.01 decay 2.7% per wave length (3.8% without), first
@@ -55,7 +58,7 @@ solver:
     # (docs/validation/waves.md, session 12). WCSPH ignores it.
     density_invariant: 0.1
 probes:
-  gauges: [1.1, 1.855, 2.61, 3.365, 4.12, 4.875, 5.63, 6.385, 6.0, 6.76]
+  gauges: [1.1, 1.855, 2.61, 3.365, 4.12, 4.875, 5.63, 6.385, 7.14, 7.518]
   points: [[2.61, 0.35], [2.61, 0.15]]
 output:
   path: wave_tank.nc

@@ -1,20 +1,20 @@
 # Numerical wave tank in intermediate-to-shallow water: kh = 0.6 (T = 2.5 s, L = 5.24 m) in
-# h = 0.5 m, H = 0.05 m (H/L = 0.0095). Gauges every half wave length over 3.5 wave lengths
-# from two depths off the paddle, two extra gauges off that grid for the reflection analysis:
-# the decay fit spans 3.78 L (1.2-21.0 m), short of four, since the damping layer starts at
-# 21.7 m (docs/validation/waves.md, session 21).
+# h = 0.5 m, H = 0.05 m (H/L = 0.0095). Gauges every half wave length over 4 wave lengths
+# from two depths off the paddle (1.2-22.144 m, the damping layer from 22.3 m), two extra
+# gauges off that grid for the reflection analysis (docs/validation/waves.md, session 22; the
+# tank was 27 m with gauges over 3.78 L before).
 # Run:  sphsim run cases/wave_tank_shallow.yaml && sphsim postprocess wave_tank_shallow.nc
 # Cost: dx = 0.01 (H/dx = 5): about 135,000 particles; `sphsim check` gives steps and time
 #       (hours with WCSPH on two cores). Reference: linear theory, Biesel.
 name: wave_tank_shallow
 description: piston wave tank, h = 0.5 m, kh = 0.6, H = 0.05 m
 domain:
-  length: 27.0
+  length: 27.6
   height: 0.7
   walls: [right, bottom]
 fluid:
   - name: water
-    x: [0.0, 27.0]
+    x: [0.0, 27.6]
     y: [0.0, 0.5]
 wavemaker:
   type: piston
@@ -26,7 +26,12 @@ damping:
   r_max: 5.0
 physics:
   sound_speed_factor: 10.0
-  viscosity: {model: artificial, alpha: 0.01}
+  # wall_factor 0: no artificial viscosity between the water and the walls, where it acts as
+  # a no-slip viscosity alpha h c0 / 8 (~1e-3 m^2/s at dx = 0.02) whose bottom boundary layer
+  # damps the waves (Hunt 1952; theory.bottom_layer_attenuation). ISPH at dx = 0.02: decay
+  # 2.5% per wave length (5.0% with the factor 1), K_r 0.040 (0.046), first gauge +0.4%
+  # (-0.4%) (docs/validation/waves.md, session 22).
+  viscosity: {model: artificial, alpha: 0.01, wall_factor: 0.0}
   density_diffusion: {enabled: true, delta: 0.1}
 solver:
   dx: 0.01
@@ -43,7 +48,7 @@ solver:
 probes:
   # first gauge 1.2 m: two depths from the paddle's mean position at every dx the case takes
   # (0.12 m at dx = 0.02; at 1.1 m postprocess skipped it as 1.96 depths off)
-  gauges: [1.2, 3.818, 6.436, 9.054, 11.672, 14.29, 16.908, 19.526, 21.0, 20.5]
+  gauges: [1.2, 3.818, 6.436, 9.054, 11.672, 14.29, 16.908, 19.526, 22.144, 21.0, 20.5]
   points: [[6.436, 0.35], [6.436, 0.15]]
 output:
   path: wave_tank_shallow.nc

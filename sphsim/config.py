@@ -132,6 +132,9 @@ class Viscosity(_Model):
 
     model: Literal["artificial", "laminar", "none"] = _f("artificial", "", "viscosity model")
     alpha: NonNeg = _f(0.01, "", "artificial viscosity coefficient alpha (Monaghan 1992)")
+    wall_factor: NonNeg = _f(1.0, "", "factor on alpha between fluid and wall particles "
+                             "(DualSPHysics' ViscoBoundFactor); 0: walls free of the artificial "
+                             "term, which otherwise acts as a no-slip viscosity alpha h c0 / 8")
     nu: NonNeg = _f(1.0e-6, "m^2/s", "kinematic viscosity for model=laminar")
 
 

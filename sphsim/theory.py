@@ -80,6 +80,26 @@ def group_speed(omega, depth, g: float = G):
     return (n * np.asarray(omega, dtype=float) / k)[()]
 
 
+def bottom_layer_attenuation(omega, depth, nu, g: float = G):
+    """Spatial amplitude attenuation k_i [1/m] of a linear progressive wave by the laminar
+    boundary layer on a no-slip bottom: a(x) = a0 exp(-k_i x), with
+    k_i = 2 k^2 sqrt(nu / 2 omega) / (2 k h + sinh 2 k h).
+
+    Hunt (1952), La Houille Blanche 7, 836-842, without side walls: the Stokes layer's mean
+    dissipation rho U_b^2 sqrt(nu omega / 2) / 2 (U_b = a omega / sinh kh) drains the energy
+    flux rho g a^2 cg / 2. Used to tell a wall's viscous damping from the rest of a wave
+    tank's decay (an artificial viscosity acts as nu = alpha h c0 / 8, Monaghan 2005).
+    """
+    nu = np.asarray(nu, dtype=float)
+    if not np.all(nu >= 0.0):
+        raise ValueError(f"nu must be >= 0, got {nu!r}")
+    omega = _positive("omega", omega)
+    k = wavenumber(omega, depth, g)
+    kh2 = 2.0 * k * np.asarray(depth, dtype=float)
+    with np.errstate(over="ignore"):
+        return (2.0 * k * k * np.sqrt(nu / (2.0 * omega)) / (kh2 + np.sinh(kh2)))[()]
+
+
 def biesel_piston(kh):
     """Piston wavemaker transfer function H/S = 2(cosh 2kh - 1)/(sinh 2kh + 2kh).
 

@@ -208,3 +208,28 @@ def test_near_field_script_reads_the_run_as_potential_flow_does(tmp_path):
     assert 0.5 * wave["pot"] < wave["sph"] < 1.3 * wave["pot"]
     near.write(out, str(tmp_path / "nf"))
     assert (tmp_path / "nf.png").stat().st_size > 0 and "a' from" in (tmp_path / "nf.md").read_text()
+
+
+@pytest.mark.parametrize("scheme", ["wcsph", "isph"])
+def test_wall_factor_takes_the_artificial_viscosity_off_the_walls(tmp_path, scheme):
+    """physics.viscosity.wall_factor scales alpha in fluid-wall pairs only: the dam-break
+    surge drags the bottom downstream (viscous x load > 0) with the default factor 1, and the
+    bottom feels no viscous load at all with 0, while the pressure load stays."""
+    from tests.conftest import CASES
+    from sphsim.config import load_case
+    loads = {}
+    for f in (1.0, 0.0):
+        out = tmp_path / f"db{f}.nc"
+        case = load_case(CASES / "dam_break.yaml", [f"output.path={out}", "solver.dx=0.04",
+                                                    "solver.end_time=0.3",
+                                                    f"physics.viscosity.wall_factor={f}",
+                                                    f"solver.scheme={scheme}"])
+        assert Simulation(case).run().status == "finished"
+        r = open_result(out)
+        ser = r.series
+        loads[f] = (ser["force_viscous_x_bottom"].values.copy(),
+                    ser["force_pressure_y_bottom"].values.copy())
+        r.close()
+    assert loads[1.0][0][-1] > 0.0
+    assert np.all(loads[0.0][0] == 0.0)
+    assert loads[0.0][1][-1] == pytest.approx(loads[1.0][1][-1], rel=0.1)

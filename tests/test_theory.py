@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from sphsim.theory import (
-    LinearWave, biesel_piston, group_speed, omega_from_k, phase_speed, stroke_for_height,
+    LinearWave, biesel_piston, bottom_layer_attenuation, group_speed, omega_from_k, phase_speed, stroke_for_height,
     wavelength, wavenumber,
 )
 
@@ -207,3 +207,33 @@ def test_invalid_kh_and_height_raise():
         biesel_piston(0.0)
     with pytest.raises(ValueError):
         LinearWave(height=-0.1, omega=1.0, depth=1.0)
+
+
+@pytest.mark.parametrize("kh", [0.3, 0.6, 2.0])
+def test_bottom_layer_attenuation_is_the_stokes_layer_energy_balance(kh):
+    """k_i from Hunt's closed form equals the Stokes layer's dissipation, integrated numerically
+    over its profile and a period, over twice the wave's energy flux (dF/dx = -2 k_i F)."""
+    depth, nu, H = 0.5, 2.0e-4, 0.05
+    omega = float(omega_from_k(kh / depth, depth, G))
+    wave = LinearWave(height=H, omega=omega, depth=depth, g=G)
+    ub = float(np.max(np.abs(wave.velocity(np.linspace(0, wave.wavelength, 401), -depth, 0.0)[0])))
+    delta = np.sqrt(2.0 * nu / omega)
+    z = np.linspace(0.0, 30.0 * delta, 6001)
+    t = np.linspace(0.0, 2 * np.pi / omega, 257)[:-1]
+    zeta = z[:, None] / delta
+    # u = U [cos wt - exp(-zeta) cos(wt - zeta)], so du/dz = -(U / delta) exp(-zeta) [cos(wt - zeta) - sin(wt - zeta)]
+    dudz = -(ub / delta) * np.exp(-zeta) * (np.cos(omega * t - zeta) - np.sin(omega * t - zeta))
+    dissipation = wave.rho * nu * np.trapezoid(np.mean(dudz ** 2, axis=1), z)
+    flux = 0.5 * wave.rho * G * (H / 2) ** 2 * wave.cg
+    assert bottom_layer_attenuation(omega, depth, nu, G) == pytest.approx(dissipation / (2 * flux), rel=1e-3)
+
+
+def test_bottom_layer_attenuation_limits():
+    """No viscosity, no damping; it scales as sqrt(nu) and vanishes in deep water."""
+    omega = 2 * np.pi / 2.5
+    assert bottom_layer_attenuation(omega, 0.5, 0.0) == 0.0
+    a, b = bottom_layer_attenuation(omega, 0.5, [1e-6, 4e-6])
+    assert b / a == pytest.approx(2.0, rel=1e-12)
+    assert bottom_layer_attenuation(2 * np.pi / 0.5, 50.0, 1e-6) < 1e-30
+    with pytest.raises(ValueError):
+        bottom_layer_attenuation(omega, 0.5, -1e-6)

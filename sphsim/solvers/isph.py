@@ -133,6 +133,7 @@ class ISPH:
         visc = ph.viscosity
         self.visc = visc.model
         self.alpha = visc.alpha if visc.model == "artificial" else 0.0
+        self.alpha_wall = self.alpha * visc.wall_factor
         self.nu = visc.nu if visc.model == "laminar" else 0.0
         self.predict = make_predict(visc.model)
         self.free_surface = make_free_surface(so.kernel)
@@ -265,7 +266,7 @@ class ISPH:
         vs = np.empty(n)
         reach = np.empty(n, np.int8)
         self.predict(x, y, u, v, rho, m, kind, pn, pr.start, pr.j, pr.f, h, self.c0, self.alpha,
-                     self.nu, self.gx, self.gy, dt, us, vs, L, gpx, gpy, reach)
+                     self.alpha_wall, self.nu, self.gx, self.gy, dt, us, vs, L, gpx, gpy, reach)
         code = np.full(n, IGNORED, np.int8)
         code[fluid] = UNKNOWN_FLUID
         code[surface] = DIRICHLET
@@ -330,7 +331,7 @@ class ISPH:
             f = self.boundary_force
             self.force_time = state.t
             self.force_loop(x, y, u, v, rho, parts.p, m, kind, L, cell, cs, nx, h, self.c0,
-                            self.alpha, self.nu, self.level, self.rho0 * abs(self.gy), f["px"],
+                            self.alpha_wall, self.nu, self.level, self.rho0 * abs(self.gy), f["px"],
                             f["py"], f["vx"], f["vy"], f["dx"], f["dy"])
         x[fluid] += dt * un[fluid]
         y[fluid] += dt * vn[fluid]

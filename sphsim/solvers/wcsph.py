@@ -72,7 +72,7 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
     SPLIT = bool(split)
 
     @nb.njit(cache=True, parallel=True)
-    def rates(x, y, u, v, rho, p, pq, m, kind, cell, cell_start, nx, h, c0, alpha, nu, delta,
+    def rates(x, y, u, v, rho, p, pq, m, kind, cell, cell_start, nx, h, c0, alpha, alpha_w, nu, delta,
               gx, gy, rho0, B, gamma, level, rg, onset, ax, ay, drho, fpx, fpy, fvx, fvy, fdx, fdy):
         n = x.size
         h2 = 4.0 * h * h
@@ -86,7 +86,7 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
                 drho[i] = 0.0
                 if FORCES and kind[i] == BOUNDARY:
                     boundary_force(K, VISC, False, i, x, y, u, v, rho, p, m, kind, no_L, cell,
-                                   cell_start, nx, h, h2, eta2, c0, alpha, nu, level, rg, fpx,
+                                   cell_start, nx, h, h2, eta2, c0, alpha_w, nu, level, rg, fpx,
                                    fpy, fvx, fvy, fdx, fdy)
                 continue
             c = cell[i]
@@ -116,7 +116,8 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
                     dri += continuity_pair(rho_i, vol_j, uij, vij, gwx, gwy)
                     s = pressure_pair(m[j], pr_i, pq[j], rho_j)
                     if VISC == 1:
-                        s += viscosity_monaghan1992(uij * dx + vij * dy, r2, eta2, h, alpha, c0,
+                        a_ij = alpha if kind[j] == FLUID else alpha_w
+                        s += viscosity_monaghan1992(uij * dx + vij * dy, r2, eta2, h, a_ij, c0,
                                                     rho_i, rho_j, m[j])
                     axi += s * gwx
                     ayi += s * gwy
@@ -218,6 +219,7 @@ class WCSPH:
         self.gx, self.gy = ph.gravity
         visc = ph.viscosity
         self.alpha = visc.alpha if visc.model == "artificial" else 0.0
+        self.alpha_wall = self.alpha * visc.wall_factor
         self.nu = visc.nu if visc.model == "laminar" else 0.0
         dd = ph.density_diffusion
         self.delta = dd.delta if dd.enabled and dd.delta > 0 else 0.0
@@ -267,7 +269,8 @@ class WCSPH:
             self.pq = pq
             pressure_less_reference(parts.y, parts.p, self.level, self.rg, self.onset, pq)
         self.rates(parts.x, parts.y, parts.u, parts.v, parts.rho, parts.p, pq, parts.m, parts.kind,
-                   self.cell, self.cell_start, self.grid.nx, self.h, self.c0, self.alpha, self.nu,
+                   self.cell, self.cell_start, self.grid.nx, self.h, self.c0, self.alpha,
+                   self.alpha_wall, self.nu,
                    self.delta, self.gx, self.gy, self.rho0, self.B, self.gamma, self.level,
                    self.rg, self.onset, parts.ax, parts.ay, parts.drho, *self.boundary_force.values())
         t3 = time.perf_counter()

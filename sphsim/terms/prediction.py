@@ -26,7 +26,7 @@ def make_predict(viscosity: str):
     VISC = VISC_CODES[viscosity]
 
     @nb.njit(cache=True, parallel=True)
-    def predict(x, y, u, v, rho, m, kind, p, start, jj, pf, h, c0, alpha, nu, gx, gy, dt, us,
+    def predict(x, y, u, v, rho, m, kind, p, start, jj, pf, h, c0, alpha, alpha_w, nu, gx, gy, dt, us,
                 vs, L, gpx, gpy, reach):
         n = x.size
         eta2 = 0.01 * h * h
@@ -73,7 +73,8 @@ def make_predict(viscosity: str):
                     vij = v[i] - v[j]
                     r2 = dx * dx + dy * dy
                     if VISC == 1:
-                        s = viscosity_monaghan1992(uij * dx + vij * dy, r2, eta2, h, alpha,
+                        a_ij = alpha if kind[j] == FLUID else alpha_w
+                        s = viscosity_monaghan1992(uij * dx + vij * dy, r2, eta2, h, a_ij,
                                                    c0, rho[i], rho[j], m[j])
                         axi += s * dx * F
                         ayi += s * dy * F

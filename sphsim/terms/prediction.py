@@ -1,7 +1,8 @@
 """Prediction step of the projection method (Shao & Lo 2003; Cummins & Rudman 1999):
 u* = u^n + dt (g + viscous term), the viscous term being Monaghan's (1992) artificial one
 (with the case's c0 as its velocity scale, as in WCSPH) or Morris et al.'s (1997) laminar one,
-compiled for the chosen model only. Wall particles get the virtual predicted velocity
+compiled for the chosen model only; alpha_w (alpha times physics.viscosity.wall_factor) takes
+the artificial term's place in fluid-wall pairs. Wall particles get the virtual predicted velocity
 U_w + dt g: the velocity a fluid particle at rest against the wall would have before the
 pressure holds it, so that a wall holding still water adds nothing to div u*."""
 

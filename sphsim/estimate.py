@@ -112,6 +112,15 @@ def estimate(case) -> Estimate:
         wm = scene.wavemaker
         notes.append(wm.describe())
         notes.append(f"H/dx = {wm.H / case.solver.dx:.3g}, group speed {wm.cg:.4g} m/s")
+        visc = case.physics.viscosity
+        if visc.model == "artificial" and visc.wall_factor > 0:
+            from .theory import bottom_layer_attenuation
+            nu = visc.wall_factor * visc.alpha * case.h * case.c0 / 8.0
+            ki = bottom_layer_attenuation(wm.omega, wm.depth, nu, wm.g)
+            notes.append(f"artificial viscosity on the walls: no-slip nu = {nu:.2g} m^2/s "
+                         f"nominally, a bottom layer that takes up to "
+                         f"{1.0 - math.exp(-ki * wm.wavelength):.1%} of the height a "
+                         f"wave length (Hunt 1952); physics.viscosity.wall_factor=0 removes it")
     if case.sway is not None:
         from .sway import describe
         notes.append(describe(case.sway, case.g, so.dx))

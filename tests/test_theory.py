@@ -237,3 +237,23 @@ def test_bottom_layer_attenuation_limits():
     assert bottom_layer_attenuation(2 * np.pi / 0.5, 50.0, 1e-6) < 1e-30
     with pytest.raises(ValueError):
         bottom_layer_attenuation(omega, 0.5, -1e-6)
+
+
+def test_check_prints_the_wall_viscositys_bottom_damping():
+    """`sphsim check` on a wave case with the artificial viscosity on the walls names its
+    nominal no-slip nu = alpha h c0 / 8 and Hunt's loss a wave length; with wall_factor 0
+    it says nothing."""
+    from sphsim.config import load_case
+    from sphsim.estimate import estimate
+    from tests.conftest import CASES
+    sets = ["solver.dx=0.02", "physics.viscosity.wall_factor=1"]
+    case = load_case(CASES / "wave_tank_shallow.yaml", sets)
+    note = [n for n in estimate(case).notes if n.startswith("artificial viscosity on the walls")]
+    nu = 0.01 * 1.7 * 0.02 * 10.0 * np.sqrt(G * 0.5) / 8.0
+    wm_k = 0.6 / 0.5
+    loss = 1.0 - np.exp(-bottom_layer_attenuation(float(omega_from_k(wm_k, 0.5, G)), 0.5, nu, G)
+                        * 2 * np.pi / wm_k)
+    assert len(note) == 1
+    assert f"nu = {nu:.2g} m^2/s" in note[0] and f"{loss:.1%}" in note[0]
+    case0 = load_case(CASES / "wave_tank_shallow.yaml", ["solver.dx=0.02"])
+    assert not [n for n in estimate(case0).notes if n.startswith("artificial viscosity")]

@@ -331,8 +331,8 @@ class ISPH:
             f = self.boundary_force
             self.force_time = state.t
             self.force_loop(x, y, u, v, rho, parts.p, m, kind, L, cell, cs, nx, h, self.c0,
-                            self.alpha_wall, self.nu, self.level, self.rho0 * abs(self.gy), f["px"],
-                            f["py"], f["vx"], f["vy"], f["dx"], f["dy"])
+                            self.alpha_wall, self.nu, self.level, self.rho0 * abs(self.gy),
+                            f["px"], f["py"], f["vx"], f["vy"], f["dx"], f["dy"])
         x[fluid] += dt * un[fluid]
         y[fluid] += dt * vn[fluid]
         if self.solids.shape[0]:

@@ -72,8 +72,9 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
     SPLIT = bool(split)
 
     @nb.njit(cache=True, parallel=True)
-    def rates(x, y, u, v, rho, p, pq, m, kind, cell, cell_start, nx, h, c0, alpha, alpha_w, nu, delta,
-              gx, gy, rho0, B, gamma, level, rg, onset, ax, ay, drho, fpx, fpy, fvx, fvy, fdx, fdy):
+    def rates(x, y, u, v, rho, p, pq, m, kind, cell, cell_start, nx, h, c0, alpha, alpha_w, nu,
+              delta, gx, gy, rho0, B, gamma, level, rg, onset, ax, ay, drho, fpx, fpy, fvx, fvy,
+              fdx, fdy):
         n = x.size
         h2 = 4.0 * h * h
         eta2 = 0.01 * h * h

@@ -2,9 +2,9 @@
 u* = u^n + dt (g + viscous term), the viscous term being Monaghan's (1992) artificial one
 (with the case's c0 as its velocity scale, as in WCSPH) or Morris et al.'s (1997) laminar one,
 compiled for the chosen model only; alpha_w (alpha times physics.viscosity.wall_factor) takes
-the artificial term's place in fluid-wall pairs. Wall particles get the virtual predicted velocity
-U_w + dt g: the velocity a fluid particle at rest against the wall would have before the
-pressure holds it, so that a wall holding still water adds nothing to div u*."""
+alpha's place in fluid-wall pairs. Wall particles get the virtual predicted velocity U_w + dt g:
+the velocity a fluid particle at rest against the wall would have before the pressure holds
+it, so that a wall holding still water adds nothing to div u*."""
 
 from functools import lru_cache
 
@@ -27,8 +27,8 @@ def make_predict(viscosity: str):
     VISC = VISC_CODES[viscosity]
 
     @nb.njit(cache=True, parallel=True)
-    def predict(x, y, u, v, rho, m, kind, p, start, jj, pf, h, c0, alpha, alpha_w, nu, gx, gy, dt, us,
-                vs, L, gpx, gpy, reach):
+    def predict(x, y, u, v, rho, m, kind, p, start, jj, pf, h, c0, alpha, alpha_w, nu, gx, gy, dt,
+                us, vs, L, gpx, gpy, reach):
         n = x.size
         eta2 = 0.01 * h * h
         for i in nb.prange(n):

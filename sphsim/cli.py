@@ -304,7 +304,8 @@ def sweep(case: Path = typer.Argument(..., help="case YAML file"),
           retries: int = typer.Option(1, help="times a failed point is tried again")):
     """Run a case over a grid of key values in parallel; one table (sweep.csv, sweep.nc) and,
     for sway, a22' and b22' against omega' beside the potential-flow curve (sweep_sway.png).
-    Points already finished in --out are not run again.
+    Points already finished in --out are not run again; one cut off part-way continues from
+    its checkpoint.
 
     Example: sphsim sweep cases/sway_rectangle.yaml --vary sway.omega_prime=0.5:1.5:0.1
     """

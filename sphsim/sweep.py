@@ -6,7 +6,10 @@ Each point is the case with `--set` overrides; its result is `<out>/<key>=<value
 Points run on a local process pool (default) or on a dask.distributed cluster (`--scheduler
 ADDRESS`). A point whose run fails is retried (`--retries`) and, if it still fails, reported as
 failed in the table; the others are kept. A point whose result file holds a finished run of the
-same resolved case is not run again, so re-running a sweep finishes what is missing.
+same resolved case is not run again, so re-running a sweep finishes what is missing; a point
+cut off part-way (a killed sweep, a lost worker) continues from its last checkpoint when that
+was written for the same case (only solver.end_time, output.* and the pressure solver's
+settings may differ, as with `sphsim run --resume`), and starts from t = 0 otherwise.
 """
 
 from __future__ import annotations
@@ -160,11 +163,24 @@ def run_point(case_path: str, overrides: list[str], path: str, threads: int) -> 
 
     numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
     case = load_case(case_path, overrides)
-    res = Simulation(case, overwrite=True).run()
+    res = _start(case, Simulation).run()
     if res.status != "finished":
         msg = res.diagnosis.format() if res.diagnosis is not None else res.status
         raise RuntimeError(msg.splitlines()[0] if msg else "failed")
     return analyse(path)
+
+
+def _start(case, Simulation):
+    """The point's simulation: resumed from its checkpoint when an earlier try left one for the
+    same case (a sweep that was killed, a worker lost), else from t = 0 over whatever is there."""
+    from .output import checkpoint_path
+
+    if checkpoint_path(case.output.path).exists():
+        try:
+            return Simulation(case, resume=True)
+        except (CaseError, OSError):  # another case's, or damaged
+            pass
+    return Simulation(case, overwrite=True)
 
 
 def _watch_parent(parent: int, every: float = 2.0) -> None:

@@ -252,3 +252,38 @@ def test_workers_do_not_outlive_a_killed_sweep(tmp_path):
     if not gone:
         os.kill(worker, signal.SIGKILL)
     assert gone
+
+
+def test_a_point_resumes_from_the_checkpoint_an_earlier_try_left(tmp_path, monkeypatch):
+    """run_point continues a point from its checkpoint when it is the same case (a killed sweep
+    re-run), follows the uninterrupted run's steps exactly, and starts afresh over another
+    case's checkpoint."""
+    import sphsim.simulation as simulation
+    from sphsim.sweep import run_point
+
+    tries = []
+
+    class Spy(simulation.Simulation):
+        def __init__(self, case, **kw):
+            tries.append(kw)
+            super().__init__(case, **kw)
+
+    monkeypatch.setattr(simulation, "Simulation", Spy)
+    base = ["solver.dx=0.04", "output.snapshot_interval=0.05", "output.checkpoint_interval=0.05"]
+
+    def point(name, *extra):
+        path = str(tmp_path / f"{name}.nc")
+        return run_point(str(CASES / "dam_break.yaml"), base + [*extra, f"output.path={path}"],
+                         path, 1)
+
+    point("p", "solver.end_time=0.1")
+    assert tries[-1] == {"overwrite": True}
+    cont = point("p", "solver.end_time=0.2")
+    assert tries[-1] == {"resume": True}
+    whole = point("q", "solver.end_time=0.2")
+    assert cont["steps"] == whole["steps"] and cont["t_end"] == whole["t_end"]
+    assert cont["front_max_error"] == whole["front_max_error"]
+    tries.clear()
+    other = point("p", "solver.end_time=0.2", "physics.sound_speed_factor=12")
+    assert tries == [{"resume": True}, {"overwrite": True}]
+    assert other["steps"] != whole["steps"] and other["t_end"] >= 0.2

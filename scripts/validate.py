@@ -17,6 +17,10 @@ over 0.7-1.5; about 70 minutes), copies their tables to docs/validation/sway_swe
 and writes sway_convergence.md and sway_convergence_circle.md (scripts/sway_convergence.py)
 with the dx = 0.02 and 0.01 sweeps of `--sway` (its tables in out/validate if there, else the
 ones in docs/validation).
+`--sway-wall-factor-0` runs both again without the artificial viscosity on the walls
+(physics.viscosity.wall_factor = 0: the rectangle at dx = 0.04, 0.02, 0.01 and 0.005 over
+omega' = 0.5 / 0.5 / 0.6 / 0.8 to 1.5, the circle at dx = 0.02; about 75 minutes) into
+sway_convergence_wf0.md and sway_sweep_circle_wf0.md.
 """
 
 from __future__ import annotations
@@ -247,8 +251,49 @@ def sway_convergence():
                              + "; ".join(cmds[2:]) + ")"], check=True)
 
 
+WALL_FACTOR_0 = {  # name: case, omega' range, dx (None: the sized dx); all with wall_factor 0
+    "rectangle_wf0_dx0.04": ("sway_rectangle", "0.5:1.5:0.1", "0.04"),
+    "rectangle_wf0_dx0.02": ("sway_rectangle", "0.5:1.5:0.1", "0.02"),
+    "rectangle_wf0_dx0.01": ("sway_rectangle", "0.6:1.5:0.1", "0.01"),
+    "rectangle_wf0_dx0.005": ("sway_rectangle", "0.8:1.5:0.1", "0.005"),
+    "circle_wf0_dx0.02": ("sway_circle", "0.5:1.5:0.1", None),
+}
+
+
+def sway_wall_factor_0():
+    """The resolution study of the rectangle and the circle's curve again without the
+    artificial viscosity between the water and the walls (physics.viscosity.wall_factor = 0,
+    session 23): sway_convergence_wf0.md and sway_sweep_circle_wf0.md beside the factor-1
+    ones."""
+    cmds = {}
+    for name, (case, vary, dx) in WALL_FACTOR_0.items():
+        cmd = SPHSIM + ["sweep", str(ROOT / "cases" / f"{case}.yaml"), "--vary",
+                        f"sway.omega_prime={vary}", "--set", "solver.scheme=isph", "--set",
+                        "physics.viscosity.wall_factor=0",
+                        *(["--set", f"solver.dx={dx}"] if dx else []),
+                        "--out", str(OUT / f"sweep_{name}")]
+        subprocess.run(cmd, check=True)
+        shutil.copy(OUT / f"sweep_{name}" / "sweep.csv", DOCS / f"sway_sweep_{name}.csv")
+        cmds[name] = " ".join(["sphsim"] + cmd[3:])
+    made = "python scripts/validate.py --sway-wall-factor-0 ("
+    rect = [f"dx {n.rsplit('dx', 1)[1]}={DOCS / f'sway_sweep_{n}.csv'}"
+            for n in WALL_FACTOR_0 if n.startswith("rectangle")]
+    subprocess.run([sys.executable, str(ROOT / "scripts" / "sway_convergence.py"),
+                    str(DOCS / "sway_convergence_wf0.md"), *rect, "--made",
+                    made + "; ".join(v for k, v in cmds.items() if k.startswith("rect")) + ")"],
+                   check=True)
+    subprocess.run([sys.executable, str(ROOT / "scripts" / "sway_sweep_report.py"),
+                    str(DOCS / "sway_sweep_circle_wf0.md"),
+                    f"ISPH dx 0.02, wall_factor 0={DOCS / 'sway_sweep_circle_wf0_dx0.02.csv'}",
+                    f"ISPH dx 0.02, wall_factor 1={DOCS / 'sway_sweep_circle.csv'}#ISPH dx 0.02",
+                    "--circle", "--made", made + cmds["circle_wf0_dx0.02"] + ")"], check=True)
+
+
 if __name__ == "__main__":
-    if "--sway-convergence" in sys.argv:
+    if "--sway-wall-factor-0" in sys.argv:
+        OUT.mkdir(parents=True, exist_ok=True)
+        sway_wall_factor_0()
+    elif "--sway-convergence" in sys.argv:
         OUT.mkdir(parents=True, exist_ok=True)
         sway_convergence()
     elif "--sway" in sys.argv:

@@ -48,10 +48,13 @@ def test_coarse_sway_run_gives_coefficients_beside_the_reference(tmp_path, schem
     """cases/sway_rectangle.yaml cut to 2 cycles in the window: the pipeline from the forced
     motion to a', b' and the potential-flow values, and a force in phase with theory.
     Measured with the dynamic force (terms/boundary_force.py): WCSPH at dx = 0.04 m (T = 5 dx)
-    with the case's hydrostatic split a' = 0.171, b' = 0.768 (potential 0.145, 0.859; without
-    the split 0.129, 0.623, which fails the b' bound); ISPH at dx = 0.02 m: a' = 0.058,
-    b' = 0.775 (ISPH's resolution study in docs/validation/sway.md: b' -23, -10, -6% at
-    dx = 0.04, 0.02, 0.01 m). The amplitude is fixed at B / 20 = 0.02 m, the case's default
+    with the case's hydrostatic split a' = 0.138, b' = 0.740 (session 23; 0.171, 0.768 when
+    this test was written; potential 0.145, 0.859; without the split 0.129, 0.623, which fails
+    the b' bound); ISPH at dx = 0.02 m: a' = 0.058, b' = 0.778 (ISPH's resolution study in
+    docs/validation/sway.md: b' -23, -10, -6% at dx = 0.04, 0.02, 0.01 m). With
+    physics.viscosity.wall_factor = 0 these two-cycle runs read b' 0.724 (WCSPH) and 0.718
+    (ISPH), outside the bound: the case keeps the factor 1 (docs/validation/sway.md, session
+    23). The amplitude is fixed at B / 20 = 0.02 m, the case's default
     before the sizing by wave steepness (sphsim/sway.py): at dx = 0.04 m the default (0.0076 m,
     0.19 dx) leaves WCSPH's force in its particle noise (a' = 0.016 measured)."""
     from sphsim.config import load_case

@@ -9,6 +9,9 @@
 # Run:    sphsim run cases/sway_rectangle.yaml && sphsim postprocess sway_rectangle.nc
 # Sweep:  sphsim sweep cases/sway_rectangle.yaml --vary sway.omega_prime=0.5:1.5:0.1 --set solver.scheme=isph
 #         (ISPH: 20x cheaper than WCSPH; at dx = 0.02 m both give the same a', b')
+# Against potential flow add --set physics.viscosity.wall_factor=0: the artificial viscosity
+# between the water and the body acts as a no-slip drag of alpha h c0 / 8; without it the
+# ISPH curves come closer (docs/validation/sway_convergence_wf0.md, session 23).
 # WCSPH runs with physics.hydrostatic_split (solvers/wcsph.py): without it the
 # hydrostatic background times the uneven spread of the fluid against the body
 # costs the rectangle 13% of b' and the circle half its a' (docs/validation/sway.md).

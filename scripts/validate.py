@@ -19,7 +19,7 @@ with the dx = 0.02 and 0.01 sweeps of `--sway` (its tables in out/validate if th
 ones in docs/validation).
 `--sway-wall-factor-0` runs both again without the artificial viscosity on the walls
 (physics.viscosity.wall_factor = 0: the rectangle at dx = 0.04, 0.02, 0.01 and 0.005 over
-omega' = 0.5 / 0.5 / 0.6 / 0.8 to 1.5, the circle at dx = 0.02; about 75 minutes) into
+omega' = 0.5 / 0.5 / 0.6 / 0.8 to 1.5, the circle at dx = 0.02; about 80 minutes) into
 sway_convergence_wf0.md and sway_sweep_circle_wf0.md.
 """
 

@@ -159,21 +159,21 @@ def run_point(case_path: str, overrides: list[str], path: str, threads: int) -> 
     import numba
 
     from .config import load_case
-    from .simulation import Simulation
 
     numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
     case = load_case(case_path, overrides)
-    res = _start(case, Simulation).run()
+    res = _start(case).run()
     if res.status != "finished":
         msg = res.diagnosis.format() if res.diagnosis is not None else res.status
         raise RuntimeError(msg.splitlines()[0] if msg else "failed")
     return analyse(path)
 
 
-def _start(case, Simulation):
+def _start(case):
     """The point's simulation: resumed from its checkpoint when an earlier try left one for the
     same case (a sweep that was killed, a worker lost), else from t = 0 over whatever is there."""
     from .output import checkpoint_path
+    from .simulation import Simulation
 
     if checkpoint_path(case.output.path).exists():
         try:

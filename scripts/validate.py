@@ -180,20 +180,24 @@ WCSPH_FLOOR_NOTE = (" WCSPH rows with no date in the measured column ran before 
                     "physics.wall_pressure_floor=zero` restores the old floor, not the weights.")
 
 
+def sway_sweep(name, case, vary, *sets):
+    """`sphsim sweep` of an ISPH sway case over omega' = vary with `--set` keys `sets`, into
+    OUT/sweep_NAME; returns the command as a reader would type it."""
+    cmd = SPHSIM + ["sweep", str(ROOT / "cases" / f"{case}.yaml"), "--vary",
+                    f"sway.omega_prime={vary}", "--set", "solver.scheme=isph",
+                    *sum((["--set", k] for k in sets), []), "--out", str(OUT / f"sweep_{name}")]
+    subprocess.run(cmd, check=True)
+    return " ".join(["sphsim"] + cmd[3:])
+
+
 def sway():
     """The ISPH sway curves and the submerged-circle check (see the module docstring)."""
     py = [sys.executable]
     subprocess.run(py + [str(ROOT / "scripts" / "submerged_added_mass.py")], check=True)
     sweeps = {"rect": ("sway_rectangle", "0.5:1.5:0.1", []),
-              "rect_dx0.01": ("sway_rectangle", "0.7:1.5:0.1", ["--set", "solver.dx=0.01"]),
+              "rect_dx0.01": ("sway_rectangle", "0.7:1.5:0.1", ["solver.dx=0.01"]),
               "circ": ("sway_circle", "0.5:1.5:0.1", [])}
-    cmds = []
-    for name, (case, vary, extra) in sweeps.items():
-        cmd = SPHSIM + ["sweep", str(ROOT / "cases" / f"{case}.yaml"), "--vary",
-                        f"sway.omega_prime={vary}", "--set", "solver.scheme=isph", *extra,
-                        "--out", str(OUT / f"sweep_{name}")]
-        subprocess.run(cmd, check=True)
-        cmds.append(" ".join(["sphsim"] + cmd[3:]))
+    cmds = [sway_sweep(name, case, vary, *sets) for name, (case, vary, sets) in sweeps.items()]
     report = py + [str(ROOT / "scripts" / "sway_sweep_report.py")]
     subprocess.run(report + [str(DOCS / "sway_sweep_rectangle.md"),
                              f"ISPH dx 0.02={OUT / 'sweep_rect' / 'sweep.csv'}",
@@ -222,12 +226,8 @@ def sway_convergence():
     """The resolution study of the sway curves (see the module docstring)."""
     cmds = []
     for name, (case, vary, dx) in CONVERGENCE.items():
-        cmd = SPHSIM + ["sweep", str(ROOT / "cases" / f"{case}.yaml"), "--vary",
-                        f"sway.omega_prime={vary}", "--set", "solver.scheme=isph", "--set",
-                        f"solver.dx={dx}", "--out", str(OUT / f"sweep_{name}")]
-        subprocess.run(cmd, check=True)
+        cmds.append(sway_sweep(name, case, vary, f"solver.dx={dx}"))
         shutil.copy(OUT / f"sweep_{name}" / "sweep.csv", DOCS / f"sway_sweep_{name}.csv")
-        cmds.append(" ".join(["sphsim"] + cmd[3:]))
 
     def medium(run, done, doc):
         return str(done) if done.exists() else f"{DOCS / doc}#{run}"
@@ -267,14 +267,9 @@ def sway_wall_factor_0():
     ones."""
     cmds = {}
     for name, (case, vary, dx) in WALL_FACTOR_0.items():
-        cmd = SPHSIM + ["sweep", str(ROOT / "cases" / f"{case}.yaml"), "--vary",
-                        f"sway.omega_prime={vary}", "--set", "solver.scheme=isph", "--set",
-                        "physics.viscosity.wall_factor=0",
-                        *(["--set", f"solver.dx={dx}"] if dx else []),
-                        "--out", str(OUT / f"sweep_{name}")]
-        subprocess.run(cmd, check=True)
+        cmds[name] = sway_sweep(name, case, vary, "physics.viscosity.wall_factor=0",
+                                *([f"solver.dx={dx}"] if dx else []))
         shutil.copy(OUT / f"sweep_{name}" / "sweep.csv", DOCS / f"sway_sweep_{name}.csv")
-        cmds[name] = " ".join(["sphsim"] + cmd[3:])
     made = "python scripts/validate.py --sway-wall-factor-0 ("
     rect = [f"dx {n.rsplit('dx', 1)[1]}={DOCS / f'sway_sweep_{n}.csv'}"
             for n in WALL_FACTOR_0 if n.startswith("rectangle")]

@@ -6,10 +6,11 @@
 # at each end, dx = R / 10. The body's three layers are rings spaced dx.
 # Run:    sphsim run cases/sway_circle.yaml && sphsim postprocess sway_circle.nc
 # Sweep:  sphsim sweep cases/sway_circle.yaml --vary sway.omega_prime=0.5:1.5:0.1 --set solver.scheme=isph
-#         (ISPH: 20x cheaper than WCSPH; at dx = 0.02 m both give the same a', b')
-# Against potential flow add --set physics.viscosity.wall_factor=0: the artificial viscosity
-# between the water and the body acts as a no-slip drag of alpha h c0 / 8; without it the
-# ISPH curves come closer (docs/validation/sway_sweep_circle_wf0.md, session 23).
+#         (ISPH: about 9x cheaper than WCSPH a run; docs/validation/sway.md)
+# physics.viscosity.wall_factor = 0: no artificial viscosity between the water and the body
+# or the tank (it would act as a no-slip drag of alpha h c0 / 8, 800-3200 times water's);
+# the ISPH curves come closer to the potential flow without it (docs/validation/sway_sweep_circle_wf0.md,
+# sessions 23-24); --set physics.viscosity.wall_factor=1 restores the drag.
 # WCSPH runs with physics.hydrostatic_split (solvers/wcsph.py): without it the
 # hydrostatic background times the uneven spread of the fluid against the body
 # costs the rectangle 13% of b' and the circle half its a' (docs/validation/sway.md).
@@ -21,6 +22,7 @@ sway:
   omega_prime: 1.0
 physics:
   hydrostatic_split: true
+  viscosity: {wall_factor: 0.0}
 solver:
   scheme: wcsph
 output:

@@ -8,15 +8,18 @@
 # solver.end_time) wins over the sizing.
 # Run:    sphsim run cases/sway_rectangle.yaml && sphsim postprocess sway_rectangle.nc
 # Sweep:  sphsim sweep cases/sway_rectangle.yaml --vary sway.omega_prime=0.5:1.5:0.1 --set solver.scheme=isph
-#         (ISPH: 20x cheaper than WCSPH; at dx = 0.02 m both give the same a', b')
-# Against potential flow add --set physics.viscosity.wall_factor=0: the artificial viscosity
-# between the water and the body acts as a no-slip drag of alpha h c0 / 8; without it the
-# ISPH curves come closer (docs/validation/sway_convergence_wf0.md, session 23).
+#         (ISPH: 9x cheaper than WCSPH here: at dx = 0.02 m WCSPH a' = 0.124, b' = 0.792 in 98 s,
+#         ISPH 0.197, 0.818 in 11 s; docs/validation/sway.md, session 24)
+# physics.viscosity.wall_factor = 0: no artificial viscosity between the water and the body
+# or the tank (it would act as a no-slip drag of alpha h c0 / 8, 800-3200 times water's);
+# the ISPH curves come closer to the potential flow without it (docs/validation/sway_convergence_wf0.md,
+# sessions 23-24); --set physics.viscosity.wall_factor=1 restores the drag.
 # WCSPH runs with physics.hydrostatic_split (solvers/wcsph.py): without it the
 # hydrostatic background times the uneven spread of the fluid against the body
 # costs the rectangle 13% of b' and the circle half its a' (docs/validation/sway.md).
 # Reference: Frank close-fit potential flow (sphsim/potential.py, `sphsim reference`),
-#            a' = 0.145, b' = 0.859 at omega' = 1.
+#            a' = 0.145, b' = 0.859 at omega' = 1 in deep water; 0.155, 0.857 at the tank's
+#            depth of 0.62 m (sphsim/finite_depth.py; postprocess gives both).
 name: sway_rectangle
 description: forced sway of a B/T = 2 rectangle at omega' = 1
 sway:
@@ -25,6 +28,7 @@ sway:
   omega_prime: 1.0
 physics:
   hydrostatic_split: true
+  viscosity: {wall_factor: 0.0}
 solver:
   scheme: wcsph
 output:

@@ -17,10 +17,13 @@ over 0.7-1.5; about 70 minutes), copies their tables to docs/validation/sway_swe
 and writes sway_convergence.md and sway_convergence_circle.md (scripts/sway_convergence.py)
 with the dx = 0.02 and 0.01 sweeps of `--sway` (its tables in out/validate if there, else the
 ones in docs/validation).
+Both run with the artificial viscosity on the walls (physics.viscosity.wall_factor = 1, the
+sway cases' setting until session 24, which now have 0).
 `--sway-wall-factor-0` runs both again without the artificial viscosity on the walls
 (physics.viscosity.wall_factor = 0: the rectangle at dx = 0.04, 0.02, 0.01 and 0.005 over
-omega' = 0.5 / 0.5 / 0.6 / 0.8 to 1.5, the circle at dx = 0.02; about 80 minutes) into
-sway_convergence_wf0.md and sway_sweep_circle_wf0.md.
+omega' = 0.5 / 0.5 / 0.5 / 0.8 to 1.5, the circle at dx = 0.02; about 105 minutes) into
+sway_convergence_wf0.md and sway_sweep_circle_wf0.md, and the rectangle's finest runs against
+the reference at their tank's depth into sway_depth.md (scripts/sway_depth.py).
 """
 
 from __future__ import annotations
@@ -190,6 +193,11 @@ def sway_sweep(name, case, vary, *sets):
     return " ".join(["sphsim"] + cmd[3:])
 
 
+# the studies of sessions 7-21 ran with the artificial viscosity on the walls, the sway cases'
+# setting until session 24; they keep it, so that their documents stay reproducible
+WALL_FACTOR_1 = "physics.viscosity.wall_factor=1"
+
+
 def sway():
     """The ISPH sway curves and the submerged-circle check (see the module docstring)."""
     py = [sys.executable]
@@ -197,7 +205,8 @@ def sway():
     sweeps = {"rect": ("sway_rectangle", "0.5:1.5:0.1", []),
               "rect_dx0.01": ("sway_rectangle", "0.7:1.5:0.1", ["solver.dx=0.01"]),
               "circ": ("sway_circle", "0.5:1.5:0.1", [])}
-    cmds = [sway_sweep(name, case, vary, *sets) for name, (case, vary, sets) in sweeps.items()]
+    cmds = [sway_sweep(name, case, vary, WALL_FACTOR_1, *sets)
+            for name, (case, vary, sets) in sweeps.items()]
     report = py + [str(ROOT / "scripts" / "sway_sweep_report.py")]
     subprocess.run(report + [str(DOCS / "sway_sweep_rectangle.md"),
                              f"ISPH dx 0.02={OUT / 'sweep_rect' / 'sweep.csv'}",
@@ -226,7 +235,7 @@ def sway_convergence():
     """The resolution study of the sway curves (see the module docstring)."""
     cmds = []
     for name, (case, vary, dx) in CONVERGENCE.items():
-        cmds.append(sway_sweep(name, case, vary, f"solver.dx={dx}"))
+        cmds.append(sway_sweep(name, case, vary, WALL_FACTOR_1, f"solver.dx={dx}"))
         shutil.copy(OUT / f"sweep_{name}" / "sweep.csv", DOCS / f"sway_sweep_{name}.csv")
 
     def medium(run, done, doc):
@@ -254,7 +263,7 @@ def sway_convergence():
 WALL_FACTOR_0 = {  # name: case, omega' range, dx (None: the sized dx); all with wall_factor 0
     "rectangle_wf0_dx0.04": ("sway_rectangle", "0.5:1.5:0.1", "0.04"),
     "rectangle_wf0_dx0.02": ("sway_rectangle", "0.5:1.5:0.1", "0.02"),
-    "rectangle_wf0_dx0.01": ("sway_rectangle", "0.6:1.5:0.1", "0.01"),
+    "rectangle_wf0_dx0.01": ("sway_rectangle", "0.5:1.5:0.1", "0.01"),
     "rectangle_wf0_dx0.005": ("sway_rectangle", "0.8:1.5:0.1", "0.005"),
     "circle_wf0_dx0.02": ("sway_circle", "0.5:1.5:0.1", None),
 }
@@ -277,6 +286,9 @@ def sway_wall_factor_0():
                     str(DOCS / "sway_convergence_wf0.md"), *rect, "--made",
                     made + "; ".join(v for k, v in cmds.items() if k.startswith("rect")) + ")"],
                    check=True)
+    subprocess.run([sys.executable, str(ROOT / "scripts" / "sway_depth.py"),
+                    str(DOCS / "sway_depth.md"), *(r.split("=", 1)[1] for r in rect), "--made",
+                    "python scripts/validate.py --sway-wall-factor-0"], check=True)
     subprocess.run([sys.executable, str(ROOT / "scripts" / "sway_sweep_report.py"),
                     str(DOCS / "sway_sweep_circle_wf0.md"),
                     f"ISPH dx 0.02, wall_factor 0={DOCS / 'sway_sweep_circle_wf0_dx0.02.csv'}",

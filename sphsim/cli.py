@@ -6,6 +6,7 @@ Exit codes: 0 done, 1 run failed (blow-up, internal error), 2 bad input.
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import List, Optional, Tuple
 
@@ -335,8 +336,12 @@ def reference(section: str = typer.Option("rectangle", help="rectangle or circle
               draft: float = typer.Option(0.5, help="draft T [m] (rectangle)"),
               omega_prime: str = typer.Option("0.5:1.5:0.1", help="omega sqrt(B/2g) values"),
               panels: int = typer.Option(120, help="panels on the wetted contour"),
+              depth: Optional[float] = typer.Option(
+                  None, help="water depth [m] (rectangle): matched eigenfunctions in finite "
+                  "depth instead of the deep-water panel method"),
               out: Optional[Path] = typer.Option(None, help="write the table as CSV here")):
-    """Potential-flow sway added mass and damping (Frank close-fit panel method, deep water).
+    """Potential-flow sway added mass and damping (Frank close-fit panel method, deep water;
+    with --depth, a rectangle by matched eigenfunction expansions in that depth).
 
     Example: sphsim reference --section rectangle --beam 0.4 --draft 0.2 --omega-prime 0.5:1.5:0.1
     """
@@ -346,11 +351,27 @@ def reference(section: str = typer.Option("rectangle", help="rectangle or circle
             raise CaseError(f"--section: expected 'rectangle' or 'circle', got '{section}'")
         if beam <= 0 or draft <= 0 or panels < 8:
             raise CaseError("--beam and --draft must be > 0 and --panels at least 8")
-        sec = pt.section(section, beam, draft, panels)
+        if depth is not None and (section != "rectangle" or depth <= draft):
+            raise CaseError("--depth: only for --section rectangle, and it must exceed --draft "
+                            f"({draft:g} m); got {depth:g}")
         from .sweep import parse_values
         ws = parse_values(omega_prime, "", flag="--omega-prime")
         if not all(isinstance(w, float) for w in ws):
             raise CaseError(f"--omega-prime: expected numbers, got '{omega_prime}'")
+        if depth is not None:
+            from .finite_depth import rectangle_sway
+            lines = ["omega_prime,omega,kh,a22_prime,b22_prime,b22_prime_from_waves"]
+            for w in ws:
+                r = rectangle_sway(beam, draft, depth, w * math.sqrt(2 * 9.81 / beam))
+                lines.append(f"{r['omega_prime']:.4f},{r['omega']:.5f},{r['kh']:.4f},"
+                             f"{r['a22_prime']:.5f},{r['b22_prime']:.5f},"
+                             f"{r['b22_prime_energy']:.5f}")
+            text = "\n".join(lines)
+            typer.echo(text)
+            if out is not None:
+                out.write_text(text + "\n")
+            return
+        sec = pt.section(section, beam, draft, panels)
         rows = pt.curve(sec, ws)
         lines = ["omega_prime,omega,a22_prime,b22_prime,b22_prime_from_waves,irregular"]
         for r in rows:

@@ -136,7 +136,8 @@ def analyse(path) -> dict:
                 row.update({k: r[k] for k in ("omega_prime", "a_prime", "b_prime",
                                               "a_prime_potential", "b_prime_potential",
                                               "a_prime_error", "b_prime_error")})
-                for k in ("a_prime_scatter", "b_prime_scatter", "cycles"):
+                for k in ("a_prime_scatter", "b_prime_scatter", "cycles", "depth",
+                          "a_prime_finite_depth", "b_prime_finite_depth"):
                     if k in r:
                         row[k] = r[k]
         if case.wavemaker is not None and case.probes.gauges:

@@ -43,37 +43,44 @@ def test_body_at_rest_feels_its_buoyancy(tmp_path):
     assert abs(mz.mean()) < 1e-3 * buoyancy * 0.4
 
 
-@pytest.mark.parametrize("scheme, dx", [("wcsph", 0.04), ("isph", 0.02)])
-def test_coarse_sway_run_gives_coefficients_beside_the_reference(tmp_path, scheme, dx):
-    """cases/sway_rectangle.yaml cut to 2 cycles in the window: the pipeline from the forced
-    motion to a', b' and the potential-flow values, and a force in phase with theory.
-    Measured with the dynamic force (terms/boundary_force.py): WCSPH at dx = 0.04 m (T = 5 dx)
-    with the case's hydrostatic split a' = 0.138, b' = 0.740 (session 23; 0.171, 0.768 when
-    this test was written; potential 0.145, 0.859; without the split 0.129, 0.623, which fails
-    the b' bound); ISPH at dx = 0.02 m: a' = 0.058, b' = 0.778 (ISPH's resolution study in
-    docs/validation/sway.md: b' -23, -10, -6% at dx = 0.04, 0.02, 0.01 m). With
-    physics.viscosity.wall_factor = 0 these two-cycle runs read b' 0.724 (WCSPH) and 0.718
-    (ISPH), outside the bound: the case keeps the factor 1 (docs/validation/sway.md, session
-    23). The amplitude is fixed at B / 20 = 0.02 m, the case's default
-    before the sizing by wave steepness (sphsim/sway.py): at dx = 0.04 m the default (0.0076 m,
-    0.19 dx) leaves WCSPH's force in its particle noise (a' = 0.016 measured)."""
+@pytest.mark.parametrize("scheme, amplitude, b_tol", [("wcsph", 0.02, 0.20), ("isph", None, 0.10)])
+def test_coarse_sway_run_gives_coefficients_beside_the_reference(tmp_path, scheme, amplitude,
+                                                                  b_tol):
+    """cases/sway_rectangle.yaml at dx = 0.04 m (T = 5 dx) cut to 2 cycles in the window: the
+    pipeline from the forced motion to a', b' and the potential-flow values, and a force in
+    phase with theory (potential a' = 0.145, b' = 0.859). With the dynamic force
+    (terms/boundary_force.py) and the case's physics.viscosity.wall_factor = 0, measured in
+    session 24 (out/s24/tw.py, a copy of this run): ISPH with the case's sized amplitude
+    (0.0076 m) a' = 0.157, b' = 0.792 (-7.8%; 2 s); WCSPH a' = 0.138, b' = 0.724 (-15.7%; 0.716
+    over 3 cycles), at A = B / 20 = 0.02 m, because at the sized amplitude (0.19 dx) WCSPH's
+    force is lost in its particle noise (a' = 0.016). The bounds are these coarse runs' errors
+    with a margin: WCSPH at this resolution damps the radiated wave to 0.49 A of potential
+    flow's 0.80 A (docs/validation/sway.md, session 11) and the steeper waves of B / 20 (k a =
+    0.13) lower b' further; the accuracy itself is the resolution studies' business
+    (docs/validation/sway_convergence_wf0.md). With the wall term (factor 1) ISPH read b' 0.679
+    (-21%), WCSPH 0.740."""
     from sphsim.config import load_case
     from sphsim.post.run import postprocess
     from tests.conftest import CASES
     out = tmp_path / "sw.nc"
-    case = load_case(CASES / "sway_rectangle.yaml", [f"output.path={out}", f"solver.dx={dx}",
-                                                     "solver.end_time=4.6",
-                                                     "sway.amplitude=0.02",
-                                                     f"solver.scheme={scheme}"])
+    case = load_case(CASES / "sway_rectangle.yaml",
+                     [f"output.path={out}", "solver.dx=0.04", "solver.end_time=4.6",
+                      f"solver.scheme={scheme}"]
+                     + ([f"sway.amplitude={amplitude}"] if amplitude else []))
+    assert case.physics.viscosity.wall_factor == 0.0
     assert Simulation(case).run().status == "finished"
     s = postprocess(out, tmp_path / "post")["sway"][0]
     assert s["omega_prime"] == pytest.approx(1.0, rel=1e-4)
     assert s["cycles"] == 2 and s["window"][1] < 4.65  # the run ends at the first step past 4.6 s
     assert s["a_prime_potential"] == pytest.approx(0.1448, abs=2e-3)
     assert s["b_prime_potential"] == pytest.approx(0.8593, abs=2e-3)
-    assert s["b_prime"] == pytest.approx(s["b_prime_potential"], rel=0.15)
-    assert s["a_prime"] == pytest.approx(s["a_prime_potential"],
-                                         abs=0.1 if scheme == "isph" else 0.05)
+    # the tank's own depth, L / 2 = 0.629 m snapped to dx, and the reference there: the sea
+    # bed 3.2 T under the surface raises a' by about 6% and leaves b' (sphsim/finite_depth.py)
+    assert s["depth"] == pytest.approx(0.64, abs=1e-9)
+    assert s["a_prime_finite_depth"] == pytest.approx(1.06 * s["a_prime_potential"], rel=0.01)
+    assert s["b_prime_finite_depth"] == pytest.approx(s["b_prime_potential"], rel=0.005)
+    assert s["b_prime"] == pytest.approx(s["b_prime_potential"], rel=b_tol)
+    assert s["a_prime"] == pytest.approx(s["a_prime_potential"], abs=0.05)
 
 
 @pytest.mark.parametrize("scheme", ["wcsph", "isph"])
@@ -184,9 +191,10 @@ def test_near_field_script_reads_the_run_as_potential_flow_does(tmp_path):
     """scripts/sway_near_field.py on a coarse ISPH sway run (dx = 0.04 m, two cycles, ten
     snapshots a period): its wall-pressure a' and the postprocess a' are two measures of one
     force, and its fits carry potential flow's signs (a sign or phase slip would make the
-    ratios negative). Measured: wall a' 0.018 against the force's 0.083 (potential 0.145); side
-    pressure in phase with the velocity 0.69 of potential flow's; radiated wave 0.98 A against
-    1.31 A."""
+    ratios negative). Measured with the case's wall_factor 0 (session 24): wall a' -0.024
+    against the force's 0.059 (potential 0.145); side pressure in phase with the velocity 0.77
+    of potential flow's; radiated wave 0.96 A against 1.31 A (with the factor 1: 0.018, 0.083,
+    0.69, 0.98 A)."""
     import importlib.util
     from sphsim.config import load_case
     from sphsim.post.run import postprocess

@@ -68,12 +68,16 @@ def sway_analysis(res, window=None) -> list[dict]:
     terms/boundary_force.py for why the plain pair sum is not used. ISPH's forces are fitted at
     the times they belong to (`force_time`, the start of their step): taken at the end of the
     step, a pure inertia force would read as a damping of a omega^2 dt (measured on a submerged
-    circle at dx = 0.02 m: b 224 -> 71 kg m-1 s-1 of an added mass of 118 kg m-1)."""
+    circle at dx = 0.02 m: b 224 -> 71 kg m-1 s-1 of an added mass of 118 kg m-1).
+    A rectangle also gets the reference at the tank's own depth (sphsim/finite_depth.py:
+    a_prime_finite_depth, b_prime_finite_depth), the one its tank actually holds."""
     from .. import potential as pt
+    from ..finite_depth import rectangle_sway
     case, ser = res.case, res.series
     g = case.g
     rho = case.physics.rho0
     level = max(b.y[1] for b in case.fluid)
+    bottom = min(b.y[0] for b in case.fluid)
     t = ser["time"].values
     out = []
     for b in case.boundaries:
@@ -103,5 +107,11 @@ def sway_analysis(res, window=None) -> list[dict]:
                   "irregular": ref["irregular"],
                   "a_prime_error": r["a_prime"] - ref["a22_prime"],
                   "b_prime_error": r["b_prime"] - ref["b22_prime"]})
+        depth = level - bottom
+        r["depth"] = depth
+        if not circle and depth > draft:
+            fd = rectangle_sway(beam, draft, depth, mo.omega, g)
+            r.update({"a_prime_finite_depth": fd["a22_prime"],
+                      "b_prime_finite_depth": fd["b22_prime"], "kh": fd["kh"]})
         out.append(r)
     return out

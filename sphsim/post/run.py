@@ -74,10 +74,10 @@ def postprocess(path, outdir=None, window=None) -> dict:
             sw = sway_analysis(res, window)
             if sw:
                 (out / "sway.json").write_text(json.dumps(sw, indent=2))
-                summary["sway"] = [{k: r[k] for k in ("body", "omega_prime", "a_prime",
-                                                      "a_prime_potential", "b_prime",
-                                                      "b_prime_potential", "cycles", "window")}
-                                   for r in sw]
+                keys = ("body", "omega_prime", "a_prime", "a_prime_potential", "b_prime",
+                        "b_prime_potential", "depth", "a_prime_finite_depth",
+                        "b_prime_finite_depth", "cycles", "window")
+                summary["sway"] = [{k: r[k] for k in keys if k in r} for r in sw]
                 summary["files"].append(str(out / "sway.json"))
         (out / "summary.json").write_text(json.dumps(summary, indent=2))
         return summary

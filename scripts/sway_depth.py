@@ -1,0 +1,124 @@
+"""How much the sway tank's finite depth changes the rectangle's a22' and b22', and the sphsim
+curve against the reference at the tank's own depth (issue 5: "the tank must be deep enough for
+the deep-water reference to hold, or the reference must handle the finite depth").
+
+For each omega' the depth the sway sizing gives (sphsim/sway.py: max(L / 2, 3 T), snapped to
+dx), the deep-water Frank panel method (sphsim/potential.py), the eigenfunction method three wave
+lengths deep (its deep-water limit, an independent check of the panel method) and at the tank's
+depth (sphsim/finite_depth.py); then the finest sphsim run of each omega' from the sweep tables
+against both references.
+
+    python scripts/sway_depth.py OUT.md TABLE.csv [TABLE.csv ...] [--point W:DX:A:B] [--made CMD]
+
+Tables from coarse to fine (`sphsim sweep` tables of the rectangle; the last that holds an
+omega' gives its finest run, its dx from the table's name, ..._dxD.csv); --point adds a run
+outside any table (omega', dx, a', b'). Writes OUT.md and OUT.csv.
+"""
+
+from __future__ import annotations
+
+import csv
+import re
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from sphsim import potential as pt  # noqa: E402
+from sphsim.config import Sway  # noqa: E402
+from sphsim.finite_depth import rectangle_sway  # noqa: E402
+from sphsim.sway import sizing  # noqa: E402
+
+G, B, T = 9.81, 0.4, 0.2
+
+
+def _pct(v, ref):
+    return f"{v / ref - 1:+.1%}"
+
+
+def main(argv):
+    made, points, tables, out = None, [], [], None
+    it = iter(argv)
+    for a in it:
+        if a == "--made":
+            made = next(it)
+        elif a == "--point":
+            w, dx, av, bv = (float(x) for x in next(it).split(":"))
+            points.append((w, dx, av, bv, "--point", None))
+        elif out is None:
+            out = Path(a)
+        else:
+            tables.append(a)
+    if out is None or not (tables or points):
+        raise SystemExit(__doc__)
+    finest = {}
+    for path in tables:
+        m = re.search(r"_dx([0-9.]+?)\.csv$", path)
+        if not m:
+            raise SystemExit(f"{path}: the table's name must end in _dxD.csv")
+        dx = float(m.group(1))
+        for r in csv.DictReader(open(path)):
+            if r["status"] != "finished":
+                continue
+            w = round(float(r["omega_prime"]), 6)
+            if w not in finest or finest[w][1] > dx:
+                finest[w] = (w, dx, float(r["a_prime"]), float(r["b_prime"]), Path(path).name,
+                             float(r["depth"]) if r.get("depth") else None)
+    for p in points:
+        if p[0] not in finest or finest[p[0]][1] > p[1]:
+            finest[round(p[0], 6)] = p
+    sec = pt.rectangle(B, T, 120)
+    rows = []
+    for w in sorted(finest):
+        _, dx, av, bv, src, depth = finest[w]
+        sz = sizing(Sway(beam=B, draft=T, omega_prime=w), G, dx)
+        om, L = sz["omega"], sz["wavelength"]
+        if depth is None:  # a table from before the depth column: the sizing's depth
+            depth = sz["depth"]
+        elif abs(depth - sz["depth"]) > 1e-6:
+            print(f"omega' {w}: the run's depth {depth} m is not the sizing's {sz['depth']} m")
+        fr = pt.solve(sec, om, G)
+        deep = rectangle_sway(B, T, 3 * L, om, G)
+        fin = rectangle_sway(B, T, depth, om, G)
+        rows.append({"omega_prime": w, "dx": dx, "source": src, "depth": depth,
+                     "kd": fin["kh"], "a_frank": fr["a22_prime"], "b_frank": fr["b22_prime"],
+                     "irregular": fr["irregular"],
+                     "a_deep": deep["a22_prime"], "b_deep": deep["b22_prime"],
+                     "a_depth": fin["a22_prime"], "b_depth": fin["b22_prime"],
+                     "a_sph": av, "b_sph": bv})
+    lines = ["# The tank's depth and the sway reference: rectangle B/T = 2", "",
+             "Made by `" + (made or "python scripts/sway_depth.py " + " ".join(argv)) + "`.", "",
+             "Depth: the finest run's water depth (the table's depth column; sphsim/sway.py "
+             "sizes it max(L / 2, 3 T) snapped to dx). Frank: deep-water close-fit panels (120). Eigenfunctions: "
+             "sphsim/finite_depth.py (400 modes), three wave lengths deep ('deep') and at the "
+             "tank's depth. 'depth effect': eigenfunctions at the tank's depth against their "
+             "deep value. sphsim: the finest run of each omega' (its dx and table beside it), "
+             "against the deep-water Frank value the sweep tables use and against the "
+             "reference at its own tank's depth.", "",
+             "| omega' | depth [m] | k d | a' Frank | a' eig. deep | a' eig. tank | depth "
+             "effect a' | b' Frank | b' eig. deep | b' eig. tank | depth effect b' | finest dx "
+             "| a' sphsim | vs deep | vs tank depth | b' sphsim | vs deep | vs tank depth |",
+             "|" + "---|" * 18]
+    for r in rows:
+        lines.append(
+            f"| {r['omega_prime']:.1f} | {r['depth']:.3f} | {r['kd']:.2f} | {r['a_frank']:.4f}"
+            f"{' (irr.)' if r['irregular'] else ''} | {r['a_deep']:.4f} | {r['a_depth']:.4f} | "
+            f"{_pct(r['a_depth'], r['a_deep'])} | {r['b_frank']:.4f} | {r['b_deep']:.4f} | "
+            f"{r['b_depth']:.4f} | {_pct(r['b_depth'], r['b_deep'])} | {r['dx']:g} | "
+            f"{r['a_sph']:.3f} | {_pct(r['a_sph'], r['a_frank'])} | "
+            f"{_pct(r['a_sph'], r['a_depth'])} | {r['b_sph']:.3f} | "
+            f"{_pct(r['b_sph'], r['b_frank'])} | {_pct(r['b_sph'], r['b_depth'])} |")
+    srcs = sorted({r["source"] for r in rows})
+    lines += ["", "Sources of the sphsim values: " + ", ".join(f"`{s}`" for s in srcs) + "."]
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text("\n".join(lines) + "\n")
+    with open(out.with_suffix(".csv"), "w", newline="") as f:
+        wr = csv.DictWriter(f, list(rows[0]))
+        wr.writeheader()
+        wr.writerows(rows)
+    print(f"wrote {out} and {out.with_suffix('.csv')}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

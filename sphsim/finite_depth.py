@@ -1,0 +1,75 @@
+"""Sway added mass and damping of a rectangle in water of finite depth, by matched eigenfunction
+expansions (Black, Mei & Bray 1971; Mei, Stiassnie & Yue 2005, ch. 7; the sway problem of
+Zheng, You & Shen 2004): the second potential-flow reference beside the deep-water Frank panel
+method (sphsim/potential.py).
+
+Why: the sway tanks are sized to a depth of L / 2 (sphsim/sway.py), so the deep-water reference
+holds only up to the depth's own effect, which issue 5 asks to state; and an independent method
+checks the panel method, with no irregular frequencies of its own.
+
+The sway potential is odd in x. Outside the body (x > B / 2) it is a sum of the outgoing wave
+and the evanescent modes cos(kappa_n (z + h)), kappa_n tan(kappa_n h) = -K with K = omega^2 / g
+(kappa_0 = -i k, k tanh(k h) = K); in the gap under the body (depth d = h - T) a sum of
+x / (B / 2) and sinh(lambda_m x) cos(lambda_m (z + h)), lambda_m = m pi / d. Continuity of the
+potential across the gap and of the normal velocity over the whole depth (1 on the body's side)
+give one linear system for the outer amplitudes. Convergence with the number of modes is slow
+(the corner's singular velocity): 100 against 400 modes move a' and b' by 0.1-0.3%.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .theory import wavenumber
+
+
+def _evanescent(K: float, depth: float, n: int) -> np.ndarray:
+    """The first n roots of kappa tan(kappa h) = -K, one in each ((j - 1/2) pi / h, j pi / h)."""
+    out = np.empty(n)
+    for j in range(1, n + 1):
+        lo, hi = (j - 0.5) * math.pi / depth, j * math.pi / depth
+        eps = 1e-12 * hi
+        out[j - 1] = brentq(lambda q: q * math.sin(q * depth) + K * math.cos(q * depth),
+                            lo + eps, hi - eps)
+    return out
+
+
+def rectangle_sway(beam: float, draft: float, depth: float, omega: float, g: float = 9.81,
+                   rho: float = 1.0, modes: int = 400) -> dict:
+    """a22, b22 (per unit length, density rho) of a rectangle B x T swaying in depth h > T,
+    with the primed values of Vugts (1968) and b22 also from the radiated waves' energy flux."""
+    if not (beam > 0 and draft > 0 and depth > draft and omega > 0 and modes >= 2):
+        raise ValueError("need beam, draft, omega > 0, depth > draft and at least 2 modes")
+    half, h = 0.5 * beam, depth
+    d = h - draft
+    K = omega * omega / g
+    k = float(wavenumber(omega, h, g))
+    kap = np.concatenate([[-1j * k], _evanescent(K, h, modes - 1)]).astype(complex)
+    lam = np.arange(max(2, int(round(modes * d / h))) + 1) * math.pi / d
+    norm = h / 2 + np.sin(2 * kap * h) / (4 * kap)
+    side = (np.sin(kap * h) - np.sin(kap * d)) / kap  # int over the body's side of cos kappa (z+h)
+    KK, LL = np.meshgrid(kap, lam, indexing="ij")
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cross = np.where(LL == 0, np.sin(KK * d) / KK,
+                         0.5 * np.sin((KK - LL) * d) / (KK - LL)
+                         + 0.5 * np.sin((KK + LL) * d) / (KK + LL))  # int over the gap
+    gap_norm = np.full(lam.size, d / 2)
+    gap_norm[0] = d
+    dx_gap = np.empty(lam.size)  # x-derivative of each gap mode at x = B / 2, per amplitude
+    dx_gap[0] = 1.0 / half
+    dx_gap[1:] = lam[1:] / np.tanh(lam[1:] * half)
+    system = -np.diag(kap * norm) - (cross * (dx_gap / gap_norm)) @ cross.T
+    amp = np.linalg.solve(system, side)
+    integral = np.sum(amp * side)  # int of the potential over one side, per unit velocity
+    a22 = -2.0 * rho * integral.real
+    b22 = -2.0 * rho * omega * integral.imag
+    b_energy = 2.0 * rho * omega * k * abs(amp[0]) ** 2 * norm[0].real
+    area = beam * draft
+    s = math.sqrt(beam / (2 * g))
+    return {"omega": omega, "omega_prime": omega * s, "depth": depth, "kh": k * h,
+            "a22": a22, "b22": b22, "a22_prime": a22 / (rho * area),
+            "b22_prime": b22 / (rho * area) * s, "b22_prime_energy": b_energy / (rho * area) * s,
+            "modes": modes}

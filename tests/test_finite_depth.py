@@ -1,0 +1,72 @@
+"""Finite-depth sway of a rectangle by matched eigenfunctions (sphsim/finite_depth.py): its
+deep-water limit against the independent Frank panel method, damping from the radiated waves'
+energy flux, convergence with the number of modes, the piston limit of a keel on the bed, bad input."""
+
+import math
+
+import numpy as np
+import pytest
+
+from sphsim import finite_depth as fd
+from sphsim import potential as pt
+from sphsim import theory as th
+
+G = 9.81
+B, T = 0.4, 0.2
+
+
+def _omega(wp):
+    return wp * math.sqrt(2 * G / B)
+
+
+@pytest.mark.parametrize("wp", [0.5, 0.7, 0.9, 1.1, 1.3, 1.5])
+def test_deep_limit_matches_the_frank_panel_method(wp):
+    """Three wave lengths deep (tanh k h = 1 - 1e-16) the eigenfunction result is the deep
+    water one: within 1% of Frank's 120 panels in a' and b' (each method converges to about
+    0.1-0.5% at the rectangle's corners); 1.3 lies next to an irregular frequency of the panel
+    method, which the eigenfunction method does not have."""
+    w = _omega(wp)
+    L = 2 * math.pi * G / w**2
+    e = fd.rectangle_sway(B, T, 3 * L, w)
+    f = pt.solve(pt.section("rectangle", B, T), w)
+    assert e["kh"] == pytest.approx(6 * math.pi, rel=1e-6)
+    assert e["a22_prime"] == pytest.approx(f["a22_prime"], rel=0.01)
+    assert e["b22_prime"] == pytest.approx(f["b22_prime"], rel=0.01)
+
+
+@pytest.mark.parametrize("depth", [0.25, 0.6, 2.5])
+def test_damping_from_the_pressure_equals_the_radiated_energy_flux(depth):
+    e = fd.rectangle_sway(B, T, depth, _omega(0.8))
+    assert e["b22"] > 0
+    assert e["b22_prime_energy"] == pytest.approx(e["b22_prime"], rel=1e-6)
+
+
+def test_converges_with_the_number_of_modes():
+    w = _omega(0.7)
+    vals = [fd.rectangle_sway(B, T, 1.28, w, modes=m) for m in (50, 100, 200, 400, 800)]
+    da = np.abs(np.diff([v["a22_prime"] for v in vals]))
+    db = np.abs(np.diff([v["b22_prime"] for v in vals]))
+    assert np.all(np.diff(da) < 0) and np.all(np.diff(db) < 0)
+    assert da[-1] < 1e-3 * vals[-1]["a22_prime"] and db[-1] < 1e-3 * vals[-1]["b22_prime"]
+
+
+@pytest.mark.parametrize("depth", [0.3, 0.6, 1.0])
+@pytest.mark.parametrize("omega", [2.0, 8.0])
+def test_a_keel_on_the_bed_radiates_the_biesel_piston_waves(depth, omega):
+    """With the gap under the keel 0.1% of the depth the section is a piston wavemaker on each
+    side: its damping is the energy flux of Biesel's waves (sphsim/theory.py), b = 2 rho g
+    (H / S)^2 c_g / omega^2, to within the gap's own effect (2% at a 1% gap, 0.2% at 0.1%)."""
+    e = fd.rectangle_sway(B, depth * (1 - 1e-3), depth, omega, rho=1000.0)
+    k = float(th.wavenumber(omega, depth))
+    piston = 2 * 1000.0 * G * float(th.biesel_piston(k * depth)) ** 2 \
+        * float(th.group_speed(omega, depth)) / omega**2
+    assert e["b22"] == pytest.approx(piston, rel=0.005)
+
+
+@pytest.mark.parametrize("kw", [dict(depth=0.2), dict(depth=0.1), dict(omega=0.0),
+                                dict(beam=-1.0), dict(modes=1)])
+def test_bad_input_is_refused(kw):
+    args = dict(beam=B, draft=T, depth=1.0, omega=_omega(1.0))
+    args.update(kw)
+    with pytest.raises(ValueError, match="depth > draft"):
+        fd.rectangle_sway(**args)

@@ -18,6 +18,7 @@ outside any table (omega', dx, a', b'). Writes OUT.md and OUT.csv.
 from __future__ import annotations
 
 import csv
+import math
 import re
 import sys
 from pathlib import Path
@@ -35,6 +36,13 @@ G, B, T = 9.81, 0.4, 0.2
 
 def _pct(v, ref):
     return f"{v / ref - 1:+.1%}"
+
+
+def magnitude_lag(a, b, a_ref, b_ref, wp):
+    """The run read as the reference's force for a motion of that fraction of A and that
+    delay (session 11): the complex ratio of a' - i b' / omega' to the reference's."""
+    z = complex(a, -b / wp) / complex(a_ref, -b_ref / wp)
+    return abs(z), -math.degrees(math.atan2(z.imag, z.real))
 
 
 def main(argv):
@@ -95,12 +103,18 @@ def main(argv):
              "tank's depth. 'depth effect': eigenfunctions at the tank's depth against their "
              "deep value. sphsim: the finest run of each omega' (its dx and table beside it), "
              "against the deep-water Frank value the sweep tables use and against the "
-             "reference at its own tank's depth.", "",
+             "reference at its own tank's depth. Magnitude and lag: the run read as the "
+             "tank-depth reference's force for a motion of that fraction of A, that many "
+             "degrees late (the complex ratio of a' - i b' / omega' to the reference's).", "",
              "| omega' | depth [m] | k d | a' Frank | a' eig. deep | a' eig. tank | depth "
              "effect a' | b' Frank | b' eig. deep | b' eig. tank | depth effect b' | finest dx "
-             "| a' sphsim | vs deep | vs tank depth | b' sphsim | vs deep | vs tank depth |",
-             "|" + "---|" * 18]
+             "| a' sphsim | vs deep | vs tank depth | b' sphsim | vs deep | vs tank depth | "
+             "magnitude | lag [deg] |",
+             "|" + "---|" * 20]
     for r in rows:
+        mag, lag = magnitude_lag(r["a_sph"], r["b_sph"], r["a_depth"], r["b_depth"],
+                                 r["omega_prime"])
+        r["magnitude"], r["lag_deg"] = mag, lag
         lines.append(
             f"| {r['omega_prime']:.1f} | {r['depth']:.3f} | {r['kd']:.2f} | {r['a_frank']:.4f}"
             f"{' (irr.)' if r['irregular'] else ''} | {r['a_deep']:.4f} | {r['a_depth']:.4f} | "
@@ -108,7 +122,8 @@ def main(argv):
             f"{r['b_depth']:.4f} | {_pct(r['b_depth'], r['b_deep'])} | {r['dx']:g} | "
             f"{r['a_sph']:.3f} | {_pct(r['a_sph'], r['a_frank'])} | "
             f"{_pct(r['a_sph'], r['a_depth'])} | {r['b_sph']:.3f} | "
-            f"{_pct(r['b_sph'], r['b_frank'])} | {_pct(r['b_sph'], r['b_depth'])} |")
+            f"{_pct(r['b_sph'], r['b_frank'])} | {_pct(r['b_sph'], r['b_depth'])} | "
+            f"{mag:.3f} | {lag:.1f} |")
     srcs = sorted({r["source"] for r in rows})
     lines += ["", "Sources of the sphsim values: " + ", ".join(f"`{s}`" for s in srcs) + "."]
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -1,6 +1,7 @@
 # Forced sway of a half-immersed circular cylinder, diameter B = 0.4 m (R = 0.2 m), at
-# omega' = omega sqrt(B / 2g) = 1.0, amplitude 0.0092 m (B / 44: the default keeps the radiated
-# waves at k a = 0.05; sphsim/sway.py), against Vugts' (1968) experiments and
+# omega' = omega sqrt(B / 2g) = 1.0, amplitude 0.0051 m (B / 79: the default keeps the
+# Keulegan-Carpenter number 2 pi A / B at 0.08 and the radiated waves' k a at most 0.05;
+# sphsim/sway.py), against Vugts' (1968) experiments and
 # the potential-flow curve (Frank close-fit; Ursell-Tasai in Vugts). The `sway` block sizes the
 # tank as for the rectangle (sphsim/sway.py): depth L / 2, L of water and a damping layer of L
 # at each end, dx = R / 10. The body's three layers are rings spaced dx.

@@ -1,6 +1,7 @@
 # Forced sway of a floating rectangle, B = 0.4 m, T = 0.2 m (B/T = 2, the seed paper's section),
-# at omega' = omega sqrt(B / 2g) = 1.0 (omega = 7.0 rad/s, T = 0.90 s), amplitude A = 0.0076 m
-# (B / 52: the default keeps the radiated waves linear, k a = 0.05; at most B / 20).
+# at omega' = omega sqrt(B / 2g) = 1.0 (omega = 7.0 rad/s, T = 0.90 s), amplitude A = 0.0051 m
+# (B / 79: the default keeps the flow linear, the Keulegan-Carpenter number 2 pi A / B at 0.08
+# and the radiated waves' steepness k a at most 0.05; docs/validation/sway.md, session 24).
 # The `sway` block sizes the rest from the radiated wave length L = 2 pi g / omega^2 = 1.26 m
 # (sphsim/sway.py; `sphsim check` prints it): depth L / 2 (deep water for the reference),
 # L of free water and a damping layer of L at each end, dx = T / 10, a ramp of two periods and
@@ -8,8 +9,9 @@
 # solver.end_time) wins over the sizing.
 # Run:    sphsim run cases/sway_rectangle.yaml && sphsim postprocess sway_rectangle.nc
 # Sweep:  sphsim sweep cases/sway_rectangle.yaml --vary sway.omega_prime=0.5:1.5:0.1 --set solver.scheme=isph
-#         (ISPH: 9x cheaper than WCSPH here: at dx = 0.02 m WCSPH a' = 0.124, b' = 0.792 in 98 s,
-#         ISPH 0.197, 0.818 in 11 s; docs/validation/sway.md, session 24)
+#         (ISPH: 11x cheaper than WCSPH here: at dx = 0.02 m WCSPH a' = 0.057, b' = 0.774 in 94 s,
+#         ISPH 0.199, 0.848 in 8 s; WCSPH's a' is lost in its particle noise at A = 0.25 dx:
+#         --set sway.amplitude=0.0076 gives it 0.124, 0.792; docs/validation/sway.md, session 24)
 # physics.viscosity.wall_factor = 0: no artificial viscosity between the water and the body
 # or the tank (it would act as a no-slip drag of alpha h c0 / 8, 800-3200 times water's);
 # the ISPH curves come closer to the potential flow without it (docs/validation/sway_convergence_wf0.md,

@@ -18,7 +18,9 @@ and writes sway_convergence.md and sway_convergence_circle.md (scripts/sway_conv
 with the dx = 0.02 and 0.01 sweeps of `--sway` (its tables in out/validate if there, else the
 ones in docs/validation).
 Both run with the artificial viscosity on the walls (physics.viscosity.wall_factor = 1, the
-sway cases' setting until session 24, which now have 0).
+sway cases' setting until session 24, which now have 0), and all the sway studies here with
+the default amplitude capped at B / 20 as it was until session 24 (sway.keulegan_carpenter =
+pi / 10; the default is now 0.08).
 `--sway-wall-factor-0` runs both again without the artificial viscosity on the walls
 (physics.viscosity.wall_factor = 0: the rectangle at dx = 0.04, 0.02, 0.01 and 0.005 over
 omega' = 0.5 / 0.5 / 0.5 / 0.8 to 1.5, the circle at dx = 0.02; about 105 minutes) into
@@ -29,6 +31,7 @@ the reference at their tank's depth into sway_depth.md (scripts/sway_depth.py).
 from __future__ import annotations
 
 import json
+import math
 import shutil
 import subprocess
 import sys
@@ -196,6 +199,9 @@ def sway_sweep(name, case, vary, *sets):
 # the studies of sessions 7-21 ran with the artificial viscosity on the walls, the sway cases'
 # setting until session 24; they keep it, so that their documents stay reproducible
 WALL_FACTOR_1 = "physics.viscosity.wall_factor=1"
+# and all of sessions 7-23 with the default amplitude capped at B / 20 (KC = pi / 10) instead
+# of session 24's KC 0.08
+KC_B20 = f"sway.keulegan_carpenter={math.pi / 10!r}"
 
 
 def sway():
@@ -205,7 +211,7 @@ def sway():
     sweeps = {"rect": ("sway_rectangle", "0.5:1.5:0.1", []),
               "rect_dx0.01": ("sway_rectangle", "0.7:1.5:0.1", ["solver.dx=0.01"]),
               "circ": ("sway_circle", "0.5:1.5:0.1", [])}
-    cmds = [sway_sweep(name, case, vary, WALL_FACTOR_1, *sets)
+    cmds = [sway_sweep(name, case, vary, WALL_FACTOR_1, KC_B20, *sets)
             for name, (case, vary, sets) in sweeps.items()]
     report = py + [str(ROOT / "scripts" / "sway_sweep_report.py")]
     subprocess.run(report + [str(DOCS / "sway_sweep_rectangle.md"),
@@ -235,7 +241,7 @@ def sway_convergence():
     """The resolution study of the sway curves (see the module docstring)."""
     cmds = []
     for name, (case, vary, dx) in CONVERGENCE.items():
-        cmds.append(sway_sweep(name, case, vary, WALL_FACTOR_1, f"solver.dx={dx}"))
+        cmds.append(sway_sweep(name, case, vary, WALL_FACTOR_1, KC_B20, f"solver.dx={dx}"))
         shutil.copy(OUT / f"sweep_{name}" / "sweep.csv", DOCS / f"sway_sweep_{name}.csv")
 
     def medium(run, done, doc):
@@ -276,7 +282,7 @@ def sway_wall_factor_0():
     ones."""
     cmds = {}
     for name, (case, vary, dx) in WALL_FACTOR_0.items():
-        cmds[name] = sway_sweep(name, case, vary, "physics.viscosity.wall_factor=0",
+        cmds[name] = sway_sweep(name, case, vary, "physics.viscosity.wall_factor=0", KC_B20,
                                 *([f"solver.dx={dx}"] if dx else []))
         shutil.copy(OUT / f"sweep_{name}" / "sweep.csv", DOCS / f"sway_sweep_{name}.csv")
     made = "python scripts/validate.py --sway-wall-factor-0 ("

@@ -372,11 +372,15 @@ class Sway(_Model):
     beam: Pos = _f(..., "m", "beam B")
     draft: Pos | None = _f(None, "m", "draft T (rectangle; a circle's is B / 2)")
     omega_prime: Pos = _f(..., "", "omega sqrt(B / 2 g)")
-    amplitude: Pos | None = _f(None, "m", "sway amplitude A (default: the smaller of B / 20 and "
-                                          "the amplitude whose radiated waves have the "
-                                          "steepness wave_steepness)")
+    amplitude: Pos | None = _f(None, "m", "sway amplitude A (default: the smaller of the "
+                                          "amplitude at Keulegan-Carpenter number "
+                                          "keulegan_carpenter and the one whose radiated "
+                                          "waves have the steepness wave_steepness)")
     wave_steepness: Annotated[Float, Field(gt=0, le=0.3)] = _f(
         0.05, "", "k a of the radiated waves (linear theory) that sets the default amplitude")
+    keulegan_carpenter: Annotated[Float, Field(gt=0, le=2)] = _f(
+        0.08, "", "KC = 2 pi A / B that caps the default amplitude: the added mass at low "
+                  "omega' falls in proportion to KC (docs/validation/sway.md, session 24)")
     ramp_periods: NonNeg = _f(2.0, "periods", "smooth start-up of the motion")
     cycles: Annotated[Float, Field(ge=1)] = _f(
         5.0, "periods", "steady cycles simulated after the ramp and one settling period")

@@ -10,8 +10,9 @@ Deep-water radiated waves have length L = 2 pi g / omega^2 and group speed c_g =
 - the body: the rectangle B x (T + freeboard T) centred in the tank, floating at draft T (a
   circle of diameter B: half-immersed, T = B / 2),
   moved by x(t) = A sin(omega t) with a ramp of ramp_periods periods; by default A is the
-  smaller of B / 20 and the amplitude whose radiated waves have the steepness k a =
-  wave_steepness (0.05) by linear theory (`default_amplitude`);
+  smaller of the amplitude at the Keulegan-Carpenter number 2 pi A / B = keulegan_carpenter
+  (0.08, B / 79) and the one whose radiated waves have the steepness k a = wave_steepness
+  (0.05) by linear theory (`default_amplitude`);
 - dx = T / draft_cells (10 by default), end time = ramp + (1 + cycles) periods;
 - the window of postprocess (sphsim/post/coefficients.py) starts one period after the ramp and
   ends when waves reflected from the end walls could be back, 2 (side + layer) / c_g, which
@@ -71,17 +72,20 @@ def _wave_ratio(section: str, beam: float, draft: float, omega: float, g: float)
 
 
 def default_amplitude(sw, omega: float, g: float = 9.81) -> float:
-    """Sway amplitude A = min(B / 20, s / (k R)): R the radiated wave's amplitude per unit sway
-    amplitude of the section in deep water (sphsim/potential.py), k = omega^2 / g, s =
-    sw.wave_steepness. The reference is linear, so the radiated waves must be: at a fixed
-    A = B / 20 the rectangle's waves reach k a = 0.13 at omega' = 1 and 0.40 at omega' = 1.5,
-    near breaking, and there ISPH's b' fell 25% below the potential flow; with A = B / 40, B /
-    80, B / 160 (k a = 0.20, 0.10, 0.05) it read -5.0%, +6.6%, +5.6% (dx = 0.02 m;
-    docs/validation/sway.md, session 10). At low omega' the waves are small and B / 20 keeps
-    the force far above the particle noise."""
+    """Sway amplitude A = min(KC B / 2 pi, s / (k R)): KC = sw.keulegan_carpenter, R the
+    radiated wave's amplitude per unit sway amplitude of the section in deep water
+    (sphsim/potential.py), k = omega^2 / g, s = sw.wave_steepness. The reference is linear, so
+    the flow must be. The radiated waves: at a fixed A = B / 20 the rectangle's waves reach
+    k a = 0.13 at omega' = 1 and 0.40 at omega' = 1.5, near breaking, and there ISPH's b' fell
+    25% below the potential flow; with A = B / 40, B / 80, B / 160 (k a = 0.20, 0.10, 0.05) it
+    read -5.0%, +6.6%, +5.6% (dx = 0.02 m; docs/validation/sway.md, session 10). The body's
+    excursion: at omega' = 0.7, where the waves are small, ISPH's a' fell 19, 10 and 4% below
+    the potential flow at A = B / 20, B / 40 and B / 80 (KC 0.31, 0.16, 0.08; dx = 0.01 m,
+    session 24), a deficit in proportion to KC; the default KC 0.08 is B / 79."""
     k = omega * omega / g
     R = _wave_ratio(sw.section, float(sw.beam), float(sw.draft), float(omega), float(g))
-    return min(sw.beam / 20.0, sw.wave_steepness / (k * R)) if R > 0 else sw.beam / 20.0
+    cap = sw.keulegan_carpenter * sw.beam / (2.0 * math.pi)
+    return min(cap, sw.wave_steepness / (k * R)) if R > 0 else cap
 
 
 def _gravity(data) -> float:

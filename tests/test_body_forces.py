@@ -51,9 +51,10 @@ def test_coarse_sway_run_gives_coefficients_beside_the_reference(tmp_path, schem
     phase with theory (potential a' = 0.145, b' = 0.859). With the dynamic force
     (terms/boundary_force.py) and the case's physics.viscosity.wall_factor = 0, measured in
     session 24 (out/s24/tw.py, a copy of this run): ISPH with the case's sized amplitude
-    (0.0076 m) a' = 0.157, b' = 0.792 (-7.8%; 2 s); WCSPH a' = 0.138, b' = 0.724 (-15.7%; 0.716
-    over 3 cycles), at A = B / 20 = 0.02 m, because at the sized amplitude (0.19 dx) WCSPH's
-    force is lost in its particle noise (a' = 0.016). The bounds are these coarse runs' errors
+    (0.0051 m, KC 0.08) a' = 0.157, b' = 0.811 (-5.7%; 0.157, 0.792 at the earlier default
+    0.0076 m; 2-6 s); WCSPH a' = 0.138, b' = 0.724 (-15.7%; 0.716 over 3 cycles), at A = B /
+    20 = 0.02 m, because at the sized amplitude (0.19 dx at 0.0076 m) WCSPH's force is lost in
+    its particle noise (a' = 0.016). The bounds are these coarse runs' errors
     with a margin: WCSPH at this resolution damps the radiated wave to 0.49 A of potential
     flow's 0.80 A (docs/validation/sway.md, session 11) and the steeper waves of B / 20 (k a =
     0.13) lower b' further; the accuracy itself is the resolution studies' business

@@ -69,11 +69,14 @@ def test_sway_sizing_follows_the_wave_length():
 
 
 def test_sway_amplitude_keeps_the_radiated_waves_linear():
-    """Default A = min(B / 20, s / (k R)): at omega' = 1 the rectangle's waves would reach
-    k a = 0.13 with B / 20, so A is smaller and its waves have k a = s = 0.05; at omega' = 0.5
-    they are small (k a = 0.007) and A stays B / 20; a given amplitude or steepness wins."""
+    """Default A = min(KC B / 2 pi, s / (k R)), KC = 0.08: at omega' = 1.2 the steepness
+    binds (the rectangle's waves have k a = s = 0.05, where B / 20 would give 0.22); at
+    omega' = 0.5 and 1.0 the waves are small and the Keulegan-Carpenter cap binds (B / 79);
+    a given amplitude, steepness or KC wins (KC = pi / 10 is the cap B / 20 of sessions 10-23)."""
     from sphsim import potential as pt
-    for wp, steep, want_cap in ((1.0, 0.05, False), (0.5, 0.05, True), (1.5, 0.1, False)):
+    cap = 0.08 * 0.4 / (2 * math.pi)
+    for wp, steep, want_cap in ((1.2, 0.05, False), (0.5, 0.05, True), (1.0, 0.05, True),
+                                (1.5, 0.08, False)):
         text = SWAY.replace("omega_prime: 1.0", f"omega_prime: {wp}\n  wave_steepness: {steep}")
         case = case_from_text(text)
         A = case.boundaries[0].motion.amplitude
@@ -81,10 +84,12 @@ def test_sway_amplitude_keeps_the_radiated_waves_linear():
         R = pt.solve(pt.rectangle(0.4, 0.2), omega)["wave_ratio"]
         k = omega**2 / 9.81
         if want_cap:
-            assert A == pytest.approx(0.02) and k * R * A < steep
+            assert A == pytest.approx(cap, rel=1e-12) and k * R * A < steep
         else:
-            assert A < 0.02 and k * R * A == pytest.approx(steep, rel=1e-6)
-    assert case_from_text(SWAY + "").boundaries[0].motion.amplitude < 0.01
+            assert A < cap and k * R * A == pytest.approx(steep, rel=1e-6)
+    old = case_from_text(SWAY.replace("omega_prime: 1.0",
+                                      f"omega_prime: 0.5\n  keulegan_carpenter: {math.pi / 10!r}"))
+    assert old.boundaries[0].motion.amplitude == 0.02
     given = case_from_text(SWAY.replace("omega_prime: 1.0", "omega_prime: 1.0\n  amplitude: 0.03"))
     assert given.boundaries[0].motion.amplitude == 0.03
 

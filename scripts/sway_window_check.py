@@ -9,6 +9,7 @@ import numpy as np
 from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from sphsim import potential as pt
+from sphsim.motion import ramp as ramp_of
 from sphsim.post.coefficients import radiation_coefficients
 
 g = 9.81; B = 0.4; T = 0.2
@@ -18,15 +19,14 @@ sec = pt.section("rectangle", B, T)
 w = wp * math.sqrt(2 * g / B)
 P = 2 * math.pi / w
 ramp = 2 * P
-t_end = ramp + 6 * P
 dt = 0.002
 Tf = 2000.0
 t = np.arange(0, Tf, dt)
-r = np.where(t < ramp, 0.5 * (1 - np.cos(np.pi * t / ramp)), 1.0)
-# switch off smoothly long after the window
-off0, off1 = 100.0, 100.0 + ramp
-roff = np.where(t < off0, 1.0, np.where(t < off1, 0.5 * (1 + np.cos(np.pi * (t - off0) / ramp)), 0.0))
-x = A * r * roff * np.sin(w * t)
+# the solver's ramp (sphsim/motion.py) at the start, and the same ramp down long after the
+# window, so that the FFT's period holds the whole transient
+off0 = 100.0
+r = np.array([ramp_of(ti, ramp)[0] * (1.0 - ramp_of(ti - off0, ramp)[0]) for ti in t])
+x = A * r * np.sin(w * t)
 X = np.fft.rfft(x)
 Om = 2 * np.pi * np.fft.rfftfreq(t.size, dt)
 mag = np.abs(X)

@@ -38,6 +38,14 @@ def _pct(v, ref):
     return f"{v / ref - 1:+.1%}"
 
 
+def _pm(v):
+    return f" ± {v:.3f}" if math.isfinite(v) else ""
+
+
+def _int(v):
+    return f"{v:.0f}" if math.isfinite(v) else "-"
+
+
 def magnitude_lag(a, b, a_ref, b_ref, wp):
     """The run read as the reference's force for a motion of that fraction of A and that
     delay (session 11): the complex ratio of a' - i b' / omega' to the reference's."""
@@ -72,14 +80,17 @@ def main(argv):
             w = round(float(r["omega_prime"]), 6)
             if w not in finest or finest[w][1] > dx:
                 finest[w] = (w, dx, float(r["a_prime"]), float(r["b_prime"]), Path(path).name,
-                             float(r["depth"]) if r.get("depth") else None)
+                             float(r["depth"]) if r.get("depth") else None,
+                             {k: float(r[k]) for k in ("a_prime_scatter", "b_prime_scatter",
+                                                       "cycles", "wall_s", "particles")
+                              if r.get(k)})
     for p in points:
         if p[0] not in finest or finest[p[0]][1] > p[1]:
-            finest[round(p[0], 6)] = p
+            finest[round(p[0], 6)] = p + ({},)
     sec = pt.rectangle(B, T, 120)
     rows = []
     for w in sorted(finest):
-        _, dx, av, bv, src, depth = finest[w]
+        _, dx, av, bv, src, depth, extra = finest[w]
         sz = sizing(Sway(beam=B, draft=T, omega_prime=w), G, dx)
         om, L = sz["omega"], sz["wavelength"]
         if depth is None:  # a table from before the depth column: the sizing's depth
@@ -94,7 +105,12 @@ def main(argv):
                      "irregular": fr["irregular"],
                      "a_deep": deep["a22_prime"], "b_deep": deep["b22_prime"],
                      "a_depth": fin["a22_prime"], "b_depth": fin["b22_prime"],
-                     "a_sph": av, "b_sph": bv})
+                     "a_sph": av, "b_sph": bv,
+                     "a_scatter": extra.get("a_prime_scatter", math.nan),
+                     "b_scatter": extra.get("b_prime_scatter", math.nan),
+                     "cycles": extra.get("cycles", math.nan),
+                     "particles": extra.get("particles", math.nan),
+                     "wall_s": extra.get("wall_s", math.nan)})
     lines = ["# The tank's depth and the sway reference: rectangle B/T = 2", "",
              "Made by `" + (made or "python scripts/sway_depth.py " + " ".join(argv)) + "`.", "",
              "Depth: the finest run's water depth (the table's depth column; sphsim/sway.py "
@@ -105,12 +121,14 @@ def main(argv):
              "against the deep-water Frank value the sweep tables use and against the "
              "reference at its own tank's depth. Magnitude and lag: the run read as the "
              "tank-depth reference's force for a motion of that fraction of A, that many "
-             "degrees late (the complex ratio of a' - i b' / omega' to the reference's).", "",
+             "degrees late (the complex ratio of a' - i b' / omega' to the reference's). ± is the "
+             "standard deviation of the per-cycle fits (over that many cycles); wall: the "
+             "run's own wall time as its sweep measured it (one thread unless said).", "",
              "| omega' | depth [m] | k d | a' Frank | a' eig. deep | a' eig. tank | depth "
              "effect a' | b' Frank | b' eig. deep | b' eig. tank | depth effect b' | finest dx "
              "| a' sphsim | vs deep | vs tank depth | b' sphsim | vs deep | vs tank depth | "
-             "magnitude | lag [deg] |",
-             "|" + "---|" * 20]
+             "magnitude | lag [deg] | cycles | particles | wall [s] |",
+             "|" + "---|" * 23]
     for r in rows:
         mag, lag = magnitude_lag(r["a_sph"], r["b_sph"], r["a_depth"], r["b_depth"],
                                  r["omega_prime"])
@@ -120,12 +138,24 @@ def main(argv):
             f"{' (irr.)' if r['irregular'] else ''} | {r['a_deep']:.4f} | {r['a_depth']:.4f} | "
             f"{_pct(r['a_depth'], r['a_deep'])} | {r['b_frank']:.4f} | {r['b_deep']:.4f} | "
             f"{r['b_depth']:.4f} | {_pct(r['b_depth'], r['b_deep'])} | {r['dx']:g} | "
-            f"{r['a_sph']:.3f} | {_pct(r['a_sph'], r['a_frank'])} | "
-            f"{_pct(r['a_sph'], r['a_depth'])} | {r['b_sph']:.3f} | "
+            f"{r['a_sph']:.3f}{_pm(r['a_scatter'])} | {_pct(r['a_sph'], r['a_frank'])} | "
+            f"{_pct(r['a_sph'], r['a_depth'])} | {r['b_sph']:.3f}{_pm(r['b_scatter'])} | "
             f"{_pct(r['b_sph'], r['b_frank'])} | {_pct(r['b_sph'], r['b_depth'])} | "
-            f"{mag:.3f} | {lag:.1f} |")
+            f"{mag:.3f} | {lag:.1f} | {_int(r['cycles'])} | {_int(r['particles'])} | "
+            f"{_int(r['wall_s'])} |")
     srcs = sorted({r["source"] for r in rows})
     lines += ["", "Sources of the sphsim values: " + ", ".join(f"`{s}`" for s in srcs) + "."]
+    walls = [r["wall_s"] for r in rows if math.isfinite(r["wall_s"])]
+    if walls:
+        lines += ["", f"Wall time of the {len(walls)} runs above, added: {sum(walls):.0f} s "
+                  f"({sum(walls) / 60:.1f} min of one thread each; the longest "
+                  f"{max(walls):.0f} s)."]
+    for key, name in (("a", "a'"), ("b", "b'")):
+        ok = [r["omega_prime"] for r in rows
+              if abs(r[f"{key}_sph"] / r[f"{key}_depth"] - 1) <= 0.05]
+        lines += ["", f"{name} within 5% of the reference at the tank's depth at "
+                  f"{len(ok)} of {len(rows)} frequencies"
+                  + (": omega' " + ", ".join(f"{w:g}" for w in ok) if ok else "") + "."]
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n".join(lines) + "\n")
     with open(out.with_suffix(".csv"), "w", newline="") as f:

@@ -79,8 +79,11 @@ def main(argv):
     lines = [f"# Sway coefficients against omega': {'half-immersed circle' if circle else 'rectangle B/T = 2'}",
              "", "Made by `" + (made[0] if made else "python scripts/sway_sweep_report.py "
                                 + " ".join(argv)) + "`. Reference: Frank close-fit potential "
-             "flow in deep water (sphsim/potential.py); the tank depth is L / 2 (kd = pi), where "
-             "the deep-water values hold within e^(-2 pi) = 0.2%.", ""]
+             "flow in deep water (sphsim/potential.py); the tank depth is max(L / 2, 3 T) (kd = pi "
+             "up to omega' = 1). The waves there feel no bed, but the body's near field does: "
+             "for the rectangle the reference at the tank's depth (sphsim/finite_depth.py) has "
+             "a' up to 6.8% above the deep-water value (at omega' = 1.0) and b' within 1% "
+             "(docs/validation/sway_depth.md).", ""]
     lines += [f"- {n}" for n in notes]
     vugts = None
     if circle:

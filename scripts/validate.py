@@ -26,12 +26,16 @@ pi / 10; the default is now 0.08).
 omega' = 0.5 / 0.5 / 0.5 / 0.8 to 1.5, the circle at dx = 0.02; about 105 minutes) into
 sway_convergence_wf0.md and sway_sweep_circle_wf0.md, and the rectangle's finest runs against
 the reference at their tank's depth into sway_depth.md (scripts/sway_depth.py).
+`--sway-curve` runs the rectangle's curve as the case now is (ISPH, wall factor 0, the default
+amplitude at Keulegan-Carpenter 0.08) at dx = 0.01 below omega' = 0.8 and 0.005 from 0.8 up,
+the two sweeps side by side (scripts/sway_curve.sh, about 70 minutes), into sway_curve.md.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import os
 import shutil
 import subprocess
 import sys
@@ -303,7 +307,11 @@ def sway_wall_factor_0():
 
 
 if __name__ == "__main__":
-    if "--sway-wall-factor-0" in sys.argv:
+    if "--sway-curve" in sys.argv:
+        subprocess.run(["bash", str(ROOT / "scripts" / "sway_curve.sh"), str(OUT / "sway_curve"),
+                        str(DOCS / "sway_curve.md")], check=True,
+                       env={**os.environ, "PY": sys.executable})
+    elif "--sway-wall-factor-0" in sys.argv:
         OUT.mkdir(parents=True, exist_ok=True)
         sway_wall_factor_0()
     elif "--sway-convergence" in sys.argv:

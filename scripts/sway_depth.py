@@ -10,9 +10,10 @@ against both references.
 
     python scripts/sway_depth.py OUT.md TABLE.csv [TABLE.csv ...] [--point W:DX:A:B] [--made CMD]
 
-Tables from coarse to fine (`sphsim sweep` tables of the rectangle; the last that holds an
-omega' gives its finest run, its dx from the table's name, ..._dxD.csv); --point adds a run
-outside any table (omega', dx, a', b'). Writes OUT.md and OUT.csv.
+`sphsim sweep` tables of the rectangle; the finest run of each omega' is taken, its dx from
+the table's solver.dx column (a sweep that varies it, e.g. `--zip` with sway.omega_prime) or
+else from the table's name, ..._dxD.csv; --point adds a run outside any table (omega', dx,
+a', b'). Writes OUT.md and OUT.csv.
 """
 
 from __future__ import annotations
@@ -71,12 +72,14 @@ def main(argv):
     finest = {}
     for path in tables:
         m = re.search(r"_dx([0-9.]+?)\.csv$", path)
-        if not m:
-            raise SystemExit(f"{path}: the table's name must end in _dxD.csv")
-        dx = float(m.group(1))
-        for r in csv.DictReader(open(path)):
+        rows_in = list(csv.DictReader(open(path)))
+        if not m and not all(r.get("solver.dx") for r in rows_in):
+            raise SystemExit(f"{path}: the table's name must end in _dxD.csv, or its sweep "
+                             "vary solver.dx")
+        for r in rows_in:
             if r["status"] != "finished":
                 continue
+            dx = float(r["solver.dx"]) if r.get("solver.dx") else float(m.group(1))
             w = round(float(r["omega_prime"]), 6)
             if w not in finest or finest[w][1] > dx:
                 finest[w] = (w, dx, float(r["a_prime"]), float(r["b_prime"]), Path(path).name,

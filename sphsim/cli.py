@@ -294,6 +294,9 @@ def export(result: Path = typer.Argument(..., help="result .nc file"),
 def sweep(case: Path = typer.Argument(..., help="case YAML file"),
           vary: List[str] = typer.Option([], "--vary", help="KEY=start:stop:step or KEY=a,b,c "
                                                             "(repeatable: the grid of all)"),
+          zip_: bool = typer.Option(False, "--zip", help="pair the --vary lists point by "
+                                                         "point (all of one length) instead "
+                                                         "of the grid of all"),
           set_: List[str] = typer.Option([], "--set", help=SET_HELP),
           out: Path = typer.Option(Path("sweep"), "--out", help="folder for the results and "
                                                                "the table"),
@@ -306,7 +309,7 @@ def sweep(case: Path = typer.Argument(..., help="case YAML file"),
     """Run a case over a grid of key values in parallel; one table (sweep.csv, sweep.nc) and,
     for sway, a22' and b22' against omega' beside the potential-flow curve (sweep_sway.png).
     Points already finished in --out are not run again; one cut off part-way continues from
-    its checkpoint.
+    its checkpoint. The points run the longest first (by sphsim check's estimate).
 
     Example: sphsim sweep cases/sway_rectangle.yaml --vary sway.omega_prime=0.5:1.5:0.1
     """
@@ -319,7 +322,7 @@ def sweep(case: Path = typer.Argument(..., help="case YAML file"),
         def report(name, row):
             extra = f" ({row['message']})" if row.get("message") else ""
             typer.echo(f"{name}: {row.get('status')}{extra}")
-        s = run_sweep(case, varies, set_, out, workers, scheduler, retries, report)
+        s = run_sweep(case, varies, set_, out, workers, scheduler, retries, report, zip_)
         failed = [r["point"] for r in s["rows"] if r.get("status") != "finished"]
         for f in s["files"]:
             typer.echo(f"wrote {f}")

@@ -68,9 +68,17 @@ def _fmt(v) -> str:
     return f"{v:g}" if isinstance(v, float) else str(v)
 
 
-def grid(varies) -> list[dict]:
-    """Cartesian product of the values, as {key: value} per point."""
+def grid(varies, zipped: bool = False) -> list[dict]:
+    """Cartesian product of the values, as {key: value} per point; with `zipped` the lists
+    paired point by point instead (all of one length), e.g. each frequency of a sway curve
+    with the dx it needs."""
     keys = [k for k, _ in varies]
+    if zipped:
+        lengths = {k: len(v) for k, v in varies}
+        if len(set(lengths.values())) != 1:
+            raise CaseError("--zip: every --vary needs as many values as the others, got "
+                            + ", ".join(f"{k} {n}" for k, n in lengths.items()))
+        return [dict(zip(keys, combo)) for combo in zip(*(v for _, v in varies))]
     return [dict(zip(keys, combo)) for combo in itertools.product(*(v for _, v in varies))]
 
 
@@ -79,14 +87,14 @@ def point_name(point: dict) -> str:
     return "".join(c if c.isalnum() or c in "=,._-" else "_" for c in name)
 
 
-def plan(case_path, varies, sets, outdir) -> list[dict]:
+def plan(case_path, varies, sets, outdir, zipped: bool = False) -> list[dict]:
     """Every point with its overrides and result path; each point's case is loaded now, so a
     bad value stops the sweep before anything runs (with the point named)."""
     from .config import load_case
 
     outdir = Path(outdir)
     pts = []
-    for point in grid(varies):
+    for point in grid(varies, zipped):
         name = point_name(point)
         out = outdir / f"{name}.nc"
         overrides = list(sets) + [f"{k}={_fmt(v)}" for k, v in point.items()]
@@ -268,13 +276,30 @@ def _dask(jobs, scheduler, threads, retries, report):
     return results
 
 
+def longest_first(jobs: list[dict]) -> list[dict]:
+    """The jobs in order of their estimated cost (`sphsim check`'s particle-steps), the
+    longest first: the greedy longest-processing-time order, so that a pool of workers is not
+    left with one long point running alone at the end (a sway curve's low frequencies cost
+    tens of times its high ones)."""
+    from .estimate import estimate
+
+    def cost(j):
+        try:
+            e = estimate(j["case"])
+            return e.steps * sum(e.counts.values())
+        except Exception:  # an estimate that fails leaves the point where it was
+            return 0.0
+    return sorted(jobs, key=cost, reverse=True)
+
+
 def run_sweep(case_path, varies, sets=(), outdir="sweep", workers=None, scheduler=None,
-              retries=1, report=lambda name, row: None) -> dict:
-    """Run (or reuse) every point; write sweep.csv, sweep.nc and, for sway, sweep_sway.png.
-    Returns {"rows": [...], "files": [...]}."""
+              retries=1, report=lambda name, row: None, zipped: bool = False) -> dict:
+    """Run (or reuse) every point, the longest first; write sweep.csv, sweep.nc and, for
+    sway, sweep_sway.png (rows in the order of the grid). Returns {"rows": [...],
+    "files": [...]}."""
     outdir = Path(outdir)
+    pts = plan(case_path, varies, sets, outdir, zipped)
     outdir.mkdir(parents=True, exist_ok=True)
-    pts = plan(case_path, varies, sets, outdir)
     jobs, done = [], {}
     for p in pts:
         if _finished_same(Path(p["path"]), p["case"]):
@@ -282,7 +307,8 @@ def run_sweep(case_path, varies, sets=(), outdir="sweep", workers=None, schedule
             report(p["name"], dict(done[p["name"]], status="done before"))
         else:
             jobs.append({"name": p["name"], "case_path": str(case_path),
-                         "overrides": p["overrides"], "path": p["path"]})
+                         "overrides": p["overrides"], "path": p["path"], "case": p["case"]})
+    jobs = [{k: v for k, v in j.items() if k != "case"} for j in longest_first(jobs)]
     cores = os.cpu_count() or 1
     if jobs:
         if scheduler:

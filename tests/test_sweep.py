@@ -15,7 +15,7 @@ from sphsim.errors import CaseError
 from sphsim.particles import FLUID
 from sphsim.scene import build_scene
 from sphsim.sway import sizing
-from sphsim.sweep import grid, parse_vary, point_name, run_sweep
+from sphsim.sweep import grid, longest_first, parse_vary, point_name, run_sweep
 from tests.conftest import CASES
 
 runner = CliRunner()
@@ -32,6 +32,31 @@ def test_vary_parsing_and_grid():
     for bad in (["x"], ["a=1:0:1"], ["a=1:2:0"], ["a="], []):
         with pytest.raises(CaseError):
             parse_vary(bad)
+
+
+def test_zipped_vary_pairs_the_lists_point_by_point(tmp_path):
+    v = parse_vary(["sway.omega_prime=0.5,1.0,1.5", "solver.dx=0.01,0.005,0.0025"])
+    pts = grid(v, zipped=True)
+    assert pts == [{"sway.omega_prime": 0.5, "solver.dx": 0.01},
+                   {"sway.omega_prime": 1.0, "solver.dx": 0.005},
+                   {"sway.omega_prime": 1.5, "solver.dx": 0.0025}]
+    with pytest.raises(CaseError, match="--zip.*sway.omega_prime 2, solver.dx 3"):
+        grid(parse_vary(["sway.omega_prime=0.5,1.0", "solver.dx=0.01,0.005,0.0025"]), True)
+    r = runner.invoke(app, ["sweep", str(CASES / "sway_rectangle.yaml"), "--zip", "--vary",
+                            "sway.omega_prime=0.5,1.0", "--vary", "solver.dx=0.04",
+                            "--out", str(tmp_path / "sw")])
+    assert r.exit_code == 2 and "--zip" in r.output and "Traceback" not in r.output
+    assert not (tmp_path / "sw").exists()  # nothing made for a sweep that cannot run
+
+
+def test_sweep_runs_the_longest_points_first():
+    """Longest-processing-time order by the estimate: omega' = 0.5 needs a tank about nine
+    times as long and deep as 1.5 (L = 2 pi g / omega^2) and more steps, so it goes first
+    whatever the order of the grid."""
+    jobs = [{"name": f"w{w}", "case": load_case(CASES / "sway_rectangle.yaml",
+                                                [f"sway.omega_prime={w}", "solver.dx=0.04"])}
+            for w in (1.5, 0.5, 1.0)]
+    assert [j["name"] for j in longest_first(jobs)] == ["w0.5", "w1.0", "w1.5"]
 
 
 def test_sway_sizing_follows_the_wave_length():

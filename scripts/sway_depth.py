@@ -9,11 +9,13 @@ depth (sphsim/finite_depth.py); then the finest sphsim run of each omega' from t
 against both references.
 
     python scripts/sway_depth.py OUT.md TABLE.csv [TABLE.csv ...] [--point W:DX:A:B] [--made CMD]
+        [--note TEXT] [--title TEXT]
 
 `sphsim sweep` tables of the rectangle; the finest run of each omega' is taken, its dx from
 the table's solver.dx column (a sweep that varies it, e.g. `--zip` with sway.omega_prime) or
-else from the table's name, ..._dxD.csv; --point adds a run outside any table (omega', dx,
-a', b'). Writes OUT.md and OUT.csv.
+else from the table's name, ..._dxD.csv; TABLE.csv#COLUMN=v1,v2 keeps only the rows whose
+COLUMN holds one of the values; where two runs of one omega' have the same dx, the first
+given wins; --point adds a run outside any table (omega', dx, a', b'). Writes OUT.md and OUT.csv.
 """
 
 from __future__ import annotations
@@ -55,11 +57,16 @@ def magnitude_lag(a, b, a_ref, b_ref, wp):
 
 
 def main(argv):
-    made, points, tables, out = None, [], [], None
+    made, points, tables, out, notes = None, [], [], None, []
+    title = "The tank's depth and the sway reference: rectangle B/T = 2"
     it = iter(argv)
     for a in it:
         if a == "--made":
             made = next(it)
+        elif a == "--note":
+            notes.append(next(it))
+        elif a == "--title":
+            title = next(it)
         elif a == "--point":
             w, dx, av, bv = (float(x) for x in next(it).split(":"))
             points.append((w, dx, av, bv, "--point", None))
@@ -70,9 +77,16 @@ def main(argv):
     if out is None or not (tables or points):
         raise SystemExit(__doc__)
     finest = {}
-    for path in tables:
+    for spec in tables:
+        path, _, keep = spec.partition("#")
         m = re.search(r"_dx([0-9.]+?)\.csv$", path)
         rows_in = list(csv.DictReader(open(path)))
+        if keep:  # PATH#COLUMN=v1,v2: only the rows whose COLUMN is one of the values
+            col, _, vals = keep.partition("=")
+            wanted = [float(v) for v in vals.split(",")]
+            rows_in = [r for r in rows_in
+                       if any(abs(float(r[col]) - v) <= 1e-9 * max(1.0, abs(v))
+                              for v in wanted)]
         if not m and not all(r.get("solver.dx") for r in rows_in):
             raise SystemExit(f"{path}: the table's name must end in _dxD.csv, or its sweep "
                              "vary solver.dx")
@@ -114,7 +128,7 @@ def main(argv):
                      "cycles": extra.get("cycles", math.nan),
                      "particles": extra.get("particles", math.nan),
                      "wall_s": extra.get("wall_s", math.nan)})
-    lines = ["# The tank's depth and the sway reference: rectangle B/T = 2", "",
+    lines = [f"# {title}", "",
              "Made by `" + (made or "python scripts/sway_depth.py " + " ".join(argv)) + "`.", "",
              "Depth: the finest run's water depth (the table's depth column; sphsim/sway.py "
              "sizes it max(L / 2, 3 T) snapped to dx). Frank: deep-water close-fit panels (120). Eigenfunctions: "
@@ -159,6 +173,7 @@ def main(argv):
         lines += ["", f"{name} within 5% of the reference at the tank's depth at "
                   f"{len(ok)} of {len(rows)} frequencies"
                   + (": omega' " + ", ".join(f"{w:g}" for w in ok) if ok else "") + "."]
+    lines += [x for n in notes for x in ("", n)]
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n".join(lines) + "\n")
     with open(out.with_suffix(".csv"), "w", newline="") as f:

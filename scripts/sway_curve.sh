@@ -8,12 +8,13 @@
 # Resumable: a point already finished in OUT_DIR is not run again (sphsim sweep).
 # Usage: [OMEGAS=0.5,...] [DXS=0.01,...] scripts/sway_curve.sh [OUT_DIR [OUT.md]]
 #        (default out/sway_curve and docs/validation/sway_curve.md)
-# Cost: the sum of the points' one-thread wall times over two (docs/validation/sway_curve.md).
+# Cost: about 155 minutes on the two cores, from the points' own runs
+# (docs/validation/sway_curve.md); the dx 0.0025 points from omega' 1.0 up are two thirds of it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=${PY:-.venv/bin/python}
 OMEGAS=${OMEGAS:-0.5,0.6,0.7,0.8,0.9,1.0,1.1,1.2,1.3,1.4,1.5}
-DXS=${DXS:-0.01,0.01,0.01,0.005,0.005,0.005,0.005,0.005,0.0025,0.005,0.0025}
+DXS=${DXS:-0.01,0.01,0.01,0.005,0.005,0.0025,0.0025,0.0025,0.0025,0.0025,0.0025}
 OUT=${1:-out/sway_curve}
 DOC=${2:-docs/validation/sway_curve.md}
 start=$(date +%s)

@@ -69,7 +69,7 @@ def main(argv):
             title = next(it)
         elif a == "--point":
             w, dx, av, bv = (float(x) for x in next(it).split(":"))
-            points.append((w, dx, av, bv, "--point", None))
+            points.append((w, dx, av, bv, "--point", None, {}))
         elif out is None:
             out = Path(a)
         else:
@@ -103,7 +103,7 @@ def main(argv):
                               if r.get(k)})
     for p in points:
         if p[0] not in finest or finest[p[0]][1] > p[1]:
-            finest[round(p[0], 6)] = p + ({},)
+            finest[round(p[0], 6)] = p
     sec = pt.rectangle(B, T, 120)
     rows = []
     for w in sorted(finest):

@@ -277,7 +277,7 @@ def _dask(jobs, scheduler, threads, retries, report):
 
 
 def longest_first(jobs: list[dict]) -> list[dict]:
-    """The jobs in order of their estimated cost (`sphsim check`'s particle-steps), the
+    """The jobs (dicts with their loaded "case") in order of their estimated cost (`sphsim check`'s particle-steps), the
     longest first: the greedy longest-processing-time order, so that a pool of workers is not
     left with one long point running alone at the end (a sway curve's low frequencies cost
     tens of times its high ones)."""
@@ -300,15 +300,15 @@ def run_sweep(case_path, varies, sets=(), outdir="sweep", workers=None, schedule
     outdir = Path(outdir)
     pts = plan(case_path, varies, sets, outdir, zipped)
     outdir.mkdir(parents=True, exist_ok=True)
-    jobs, done = [], {}
+    pending, done = [], {}
     for p in pts:
         if _finished_same(Path(p["path"]), p["case"]):
             done[p["name"]] = dict(analyse(p["path"]), skipped=True, attempts=0)
             report(p["name"], dict(done[p["name"]], status="done before"))
         else:
-            jobs.append({"name": p["name"], "case_path": str(case_path),
-                         "overrides": p["overrides"], "path": p["path"], "case": p["case"]})
-    jobs = [{k: v for k, v in j.items() if k != "case"} for j in longest_first(jobs)]
+            pending.append(p)
+    jobs = [{"name": p["name"], "case_path": str(case_path), "overrides": p["overrides"],
+             "path": p["path"]} for p in longest_first(pending)]
     cores = os.cpu_count() or 1
     if jobs:
         if scheduler:

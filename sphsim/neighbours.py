@@ -124,43 +124,82 @@ def _most_candidates(cell_start, nx, ny):
     return most
 
 
-@lru_cache(maxsize=None)
-def _make_fill(K: int):
-    @nb.njit(cache=True, parallel=True)
-    def fill(x, y, cell, cell_start, nx, ncell, h, cap, chunks, start, jj, w, f):
-        # Candidates go to a local buffer without a branch (the index is written, the count
-        # moves only for a pair within 2h), then the kernel runs over the pairs alone: the
-        # unpredictable branch of one test per candidate cost more than the tests
-        # (docs/validation/isph_profile.md, session 17). Same pairs, order and values.
-        h2 = 4.0 * h * h
-        n = x.size
-        for t in nb.prange(chunks):
-            bj = np.empty(cap, np.int32)
-            br = np.empty(cap)
-            for i in range(t * n // chunks, (t + 1) * n // chunks):
-                ci = cell[i]
-                if ci >= ncell:
-                    continue
-                k = 0
-                xi = x[i]
-                yi = y[i]
-                for dyc in range(-1, 2):
-                    row = ci + dyc * nx
-                    for j in range(cell_start[row - 1], cell_start[row + 2]):
-                        dx = xi - x[j]
-                        dy = yi - y[j]
-                        r2 = dx * dx + dy * dy
-                        bj[k] = j
-                        br[k] = r2
-                        k += (r2 < h2) & (j != i)
-                s = start[i]
-                for m in range(k):
-                    r = br[m] ** 0.5
-                    jj[s + m] = bj[m]
-                    w[s + m] = kernel_w(r, h, K)
-                    f[s + m] = kernel_dwdr(r, h, K) / r if r > 0.0 else 0.0
+@nb.njit(cache=True, parallel=True)
+def _fill_candidates(x, y, cell, cell_start, nx, ncell, r2max, cap, chunks, start, jj, r2):
+    """The j and squared distance of each pair within sqrt(r2max), in the gather order.
+    Candidates go to a local buffer without a branch (the index is written, the count moves
+    only for a pair within range): the unpredictable branch of one test per candidate cost
+    more than the tests (docs/validation/isph_profile.md, session 17)."""
+    n = x.size
+    for t in nb.prange(chunks):
+        bj = np.empty(cap, np.int32)
+        br = np.empty(cap)
+        for i in range(t * n // chunks, (t + 1) * n // chunks):
+            ci = cell[i]
+            if ci >= ncell:
+                continue
+            k = 0
+            xi = x[i]
+            yi = y[i]
+            for dyc in range(-1, 2):
+                row = ci + dyc * nx
+                for j in range(cell_start[row - 1], cell_start[row + 2]):
+                    dx = xi - x[j]
+                    dy = yi - y[j]
+                    d2 = dx * dx + dy * dy
+                    bj[k] = j
+                    br[k] = d2
+                    k += (d2 < r2max) & (j != i)
+            s = start[i]
+            for m in range(k):
+                jj[s + m] = bj[m]
+                r2[s + m] = br[m]
 
-    return fill
+
+@lru_cache(maxsize=None)
+def _make_kernel_values(K: int):
+    @nb.njit(cache=True, parallel=True)
+    def kernel_values(h, w, f):
+        """w = W(r), f = W'(r) / r from w = r^2 on entry, in one pass of its own: evaluated in
+        the gather loop, the kernel cost 12 of its 26 ms at 95,000 particles on one thread,
+        against 3 ms here (docs/validation/isph_profile.md, session 26)."""
+        for k in nb.prange(w.size):
+            r = w[k] ** 0.5
+            w[k] = kernel_w(r, h, K)
+            f[k] = kernel_dwdr(r, h, K) / r if r > 0.0 else 0.0
+
+    return kernel_values
+
+
+@nb.njit(cache=True, parallel=True)
+def _count_within(x, y, cstart, cj, r2max, count):
+    for i in nb.prange(x.size):
+        k = 0
+        xi = x[i]
+        yi = y[i]
+        for m in range(cstart[i], cstart[i + 1]):
+            j = cj[m]
+            dx = xi - x[j]
+            dy = yi - y[j]
+            k += dx * dx + dy * dy < r2max
+        count[i + 1] = k
+
+
+@nb.njit(cache=True, parallel=True)
+def _fill_within(x, y, cstart, cj, r2max, start, jj, r2):
+    for i in nb.prange(x.size):
+        s = start[i]
+        xi = x[i]
+        yi = y[i]
+        for m in range(cstart[i], cstart[i + 1]):
+            j = cj[m]
+            dx = xi - x[j]
+            dy = yi - y[j]
+            d2 = dx * dx + dy * dy
+            if d2 < r2max:
+                jj[s] = j
+                r2[s] = d2
+                s += 1
 
 
 class PairBuffer:
@@ -178,11 +217,30 @@ class PairBuffer:
             self.start = np.empty(n + 1, np.int64)
         return self.count, self.start
 
-    def arrays(self, m: int):
+    def arrays(self, m: int, kernel: bool = True):
+        """j, w and f of m pairs (f None when not `kernel`: a candidate list has none)."""
         if self.j is None or self.j.size < m:
             cap = m + m // 8 + 64
-            self.j, self.w, self.f = np.empty(cap, np.int32), np.empty(cap), np.empty(cap)
-        return self.j[:m], self.w[:m], self.f[:m]
+            self.j, self.w = np.empty(cap, np.int32), np.empty(cap)
+            self.f = None
+        if kernel and (self.f is None or self.f.size < self.j.size):
+            self.f = np.empty(self.j.size)
+        return self.j[:m], self.w[:m], (self.f[:m] if kernel else None)
+
+
+def _candidates_into(x, y, cell, cell_start, grid: Grid, radius: float, buf, kernel=True):
+    """Fill buf with the j and r^2 of the pairs within `radius` (CSR by particle); returns
+    (start, j, r2, f), f the storage for W'/r (None when not `kernel`)."""
+    n = x.size
+    count, start = buf.take(n)
+    count[0] = 0
+    _count_pairs(x, y, cell, cell_start, grid.nx, grid.ncell, radius * radius, count)
+    np.cumsum(count, out=start)
+    jj, r2, f = buf.arrays(int(start[-1]), kernel)
+    cap = _most_candidates(cell_start, grid.nx, grid.ny) + 1
+    _fill_candidates(x, y, cell, cell_start, grid.nx, grid.ncell, radius * radius, cap,
+                     8 * nb.get_num_threads(), start, jj, r2)
+    return start, jj, r2, f
 
 
 def pair_list(x, y, cell, cell_start, grid: Grid, h: float, kernel: str,
@@ -196,15 +254,49 @@ def pair_list(x, y, cell, cell_start, grid: Grid, h: float, kernel: str,
     2 threads), for 8 ms to build the list (docs/validation/isph_profile.md, session 16).
     Memory: 20 bytes a pair. With `buf` the arrays are views of its storage (see PairBuffer).
     """
+    buf = PairBuffer() if buf is None else buf
+    start, jj, w, f = _candidates_into(x, y, cell, cell_start, grid, 2.0 * h, buf)
+    _make_kernel_values(kernel_id(kernel))(h, w, f)
+    return Pairs(start, jj, w, f)
+
+
+class Candidates(NamedTuple):
+    """Pairs within 2h + skin of particles binned by `bin_particles`, CSR by particle like
+    Pairs, without kernel values: a superset of the pairs within 2h after each particle has
+    moved by at most skin / 2, from which `pairs_within` takes them without a gather over the
+    cells."""
+
+    start: np.ndarray
+    j: np.ndarray
+    skin: float
+
+
+def candidate_list(x, y, cell, cell_start, grid: Grid, h: float, skin: float,
+                   buf: PairBuffer | None = None) -> Candidates:
+    """The candidates of `pairs_within` for moves of at most skin / 2 from (x, y), from the
+    3 x 3 cells around each particle (the cells of pair_list, so that the pairs taken from them
+    are those pair_list would find, in its order)."""
+    buf = PairBuffer() if buf is None else buf
+    start, jj, _, _ = _candidates_into(x, y, cell, cell_start, grid, 2.0 * h + skin, buf,
+                                       kernel=False)
+    return Candidates(start, jj, float(skin))
+
+
+def pairs_within(x, y, cand: Candidates, h: float, kernel: str,
+                 buf: PairBuffer | None = None) -> Pairs:
+    """The pairs within 2h at positions (x, y) among the candidates `cand`, with their kernel
+    values: the list pair_list gives with the same cells (same pairs, order and values), as
+    long as no particle has moved by more than cand.skin / 2 since the candidates were found.
+    About a fifth of pair_list's cost, for the ISPH step's second list after shifting
+    (docs/validation/isph_profile.md, session 26)."""
     n = x.size
     buf = PairBuffer() if buf is None else buf
     count, start = buf.take(n)
     count[0] = 0
-    _count_pairs(x, y, cell, cell_start, grid.nx, grid.ncell, 4.0 * h * h, count)
+    r2max = 4.0 * h * h
+    _count_within(x, y, cand.start, cand.j, r2max, count)
     np.cumsum(count, out=start)
-    m = int(start[-1])
-    jj, w, f = buf.arrays(m)
-    cap = _most_candidates(cell_start, grid.nx, grid.ny) + 1
-    _make_fill(kernel_id(kernel))(x, y, cell, cell_start, grid.nx, grid.ncell, h, cap,
-                                  8 * nb.get_num_threads(), start, jj, w, f)
+    jj, w, f = buf.arrays(int(start[-1]))
+    _fill_within(x, y, cand.start, cand.j, r2max, start, jj, w)
+    _make_kernel_values(kernel_id(kernel))(h, w, f)
     return Pairs(start, jj, w, f)

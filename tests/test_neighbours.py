@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from sphsim.kernels import dwdr_quartic, w_quartic
-from sphsim.neighbours import Grid, PairBuffer, bin_particles, pair_list
+from sphsim.neighbours import (Grid, PairBuffer, bin_particles, candidate_list, pair_list,
+                               pairs_within)
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
@@ -68,6 +69,37 @@ def test_pair_list_into_a_reused_buffer():
         assert into.j.base is buf.j and into.start is buf.start
         if cluster:
             assert np.diff(into.start).max() >= cluster - 1
+
+
+@pytest.mark.parametrize("kernel", ["quartic", "wendland"])
+def test_pairs_within_candidates_equal_pair_list_after_small_moves(kernel):
+    """The pairs taken from a candidate list with a skin, after every particle has moved by at
+    most half the skin (as ISPH's shifting moves them), are pair_list's at the moved positions
+    with the same cells: the same pairs in the same order with bit-identical kernel values; at
+    the positions of the candidates themselves too. Moves past the skin lose pairs, so the
+    comparison can fail."""
+    rng = np.random.default_rng(7)
+    n, h, dx = 2000, 0.013, 0.01
+    x = rng.uniform(0, 1, n)
+    y = rng.uniform(0, 0.6, n)
+    g = Grid.around(0, 1, 0, 0.6, 2 * h)
+    perm, cs, cell, _ = bin_particles(x, y, np.ones(n, bool), g.xmin, g.ymin, g.size,
+                                      g.nx, g.ny)
+    xs, ys = x[perm], y[perm]
+    skin = 0.2 * dx
+    cand = candidate_list(xs, ys, cell, cs, g, h, skin, PairBuffer())
+    for a, b in zip(pair_list(xs, ys, cell, cs, g, h, kernel), pairs_within(xs, ys, cand, h,
+                                                                            kernel)):
+        np.testing.assert_array_equal(a, b)
+    ang = rng.uniform(0, 2 * np.pi, n)
+    mx, my = xs + 0.5 * skin * np.cos(ang), ys + 0.5 * skin * np.sin(ang)
+    want = pair_list(mx, my, cell, cs, g, h, kernel)
+    got = pairs_within(mx, my, cand, h, kernel, PairBuffer())
+    for a, b in zip(want, got):
+        np.testing.assert_array_equal(a, b)
+    far_x, far_y = xs + 3 * skin * np.cos(ang), ys + 3 * skin * np.sin(ang)
+    assert (pairs_within(far_x, far_y, cand, h, kernel).j.size
+            < pair_list(far_x, far_y, cell, cs, g, h, kernel).j.size)
 
 
 def test_particles_leaving_grid_go_to_overflow():

@@ -2,7 +2,8 @@
 
 One step from level n (particles binned at x^n); every sum over neighbours runs over the pairs
 within 2h and their kernel values (neighbours.pair_list), found at x^n and again after
-shifting:
+shifting (both from one gather over the cells within 2h plus twice the largest shift:
+neighbours.candidate_list, pairs_within):
 1. free surface by the arc method (Dilts 2000; or the divergence / kernel-sum criteria);
 2. particle shifting (Lind et al. 2012), when enabled, with the velocity carried to the
    shifted positions;
@@ -58,7 +59,7 @@ import numpy as np
 from ..buffers import ArrayPool
 from ..damping import apply_layers
 from ..health import Diagnosis
-from ..neighbours import PairBuffer, pair_list
+from ..neighbours import PairBuffer, candidate_list, pair_list, pairs_within
 from ..particles import BOUNDARY, FLUID, LOST
 from ..terms.boundary_force import make_boundary_forces_renormalised
 from ..terms.collision import collision_control
@@ -120,7 +121,7 @@ class ISPH:
         ph, so = case.physics, case.solver
         self.opts = so.isph
         self.kernel = so.kernel
-        self.pair_bufs = (PairBuffer(), PairBuffer())  # at x^n, after shifting
+        self.pair_bufs = (PairBuffer(), PairBuffer(), PairBuffer())  # x^n, shifted, skin
         self.matrix_pool = ArrayPool()
         self.grid = scene.grid
         self.h = case.h
@@ -138,6 +139,9 @@ class ISPH:
         self.predict = make_predict(visc.model)
         self.free_surface = make_free_surface(so.kernel)
         self.shift = make_shifting(so.kernel) if self.opts.shifting.enabled else None
+        # candidates for the pairs after shifting: each particle moves by at most the cap
+        # (with a margin for the rounding of the capped shift)
+        self.skin = 2.02 * self.opts.shifting.max_fraction * so.dx
         self.forces = bool(case.probes.boundary_forces)
         self.force_loop = make_boundary_forces_renormalised(so.kernel, visc.model) if self.forces else None
         n = scene.particles.n
@@ -215,7 +219,11 @@ class ISPH:
         cell, cs = self.cell, self.cell_start
         x, y, u, v, m, rho, kind = parts.x, parts.y, parts.u, parts.v, parts.m, parts.rho, parts.kind
         t0 = time.perf_counter()
-        pr = pair_list(x, y, cell, cs, self.grid, h, self.kernel, self.pair_bufs[0])
+        if self.shift is not None:  # both lists from one gather over the cells
+            cand = candidate_list(x, y, cell, cs, self.grid, h, self.skin, self.pair_bufs[2])
+            pr = pairs_within(x, y, cand, h, self.kernel, self.pair_bufs[0])
+        else:
+            pr = pair_list(x, y, cell, cs, self.grid, h, self.kernel, self.pair_bufs[0])
         t0 = self._tick("neighbours", t0)
 
         arc = np.zeros(n, np.int8)
@@ -249,8 +257,7 @@ class ISPH:
             y += sy
             u += du
             v += dv
-            pr = pair_list(x, y, cell, cs, self.grid, h, self.kernel,
-                           self.pair_bufs[1])  # at the shifted positions
+            pr = pairs_within(x, y, cand, h, self.kernel, self.pair_bufs[1])  # shifted
             t0 = self._tick("shifting", t0)
 
         walls = kind == BOUNDARY

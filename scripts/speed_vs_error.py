@@ -17,9 +17,10 @@ Errors:
 - dam break: the largest relative error of the surge front against Martin & Moyce (1952);
 - wave tank (8 s, gauges up to 1.5 wave lengths with full steady windows): |H / H_Biesel - 1|
   at the first gauge two depths from the paddle, and the decay per wave length beside it;
-- sway of the B/T = 2 rectangle at omega' = 0.75 and 1.25: the mean over the two frequencies
-  of |b22' / b22'_potential - 1| (a22' errors beside it; a22' is small and its cycle-to-cycle
-  scatter is of the order of its value at the coarse dx).
+- sway of the B/T = 2 rectangle at omega' = 0.75 and 1.25: |b22' / b22'_ref - 1| against the
+  potential flow at the tank's own depth (sphsim/finite_depth.py; rows before session 26:
+  against the deep-water panel method), with a22' and its error beside it (a22' is small at
+  1.25 and its cycle-to-cycle scatter is of the order of its value at the coarse dx).
 """
 
 from __future__ import annotations
@@ -100,9 +101,15 @@ def one(spec: dict) -> dict:
             row["a_prime"], row["b_prime"] = s["a_prime"], s["b_prime"]
             row["a_prime_potential"] = s["a_prime_potential"]
             row["b_prime_potential"] = s["b_prime_potential"]
-            row["error"] = abs(s["b_prime"] / s["b_prime_potential"] - 1)
-            row["detail"] = (f"a' {s['a_prime']:.3f} (pot {s['a_prime_potential']:.3f}), b' "
-                             f"{s['b_prime']:.3f} (pot {s['b_prime_potential']:.3f})")
+            a_ref = s.get("a_prime_finite_depth", s["a_prime_potential"])
+            b_ref = s.get("b_prime_finite_depth", s["b_prime_potential"])
+            row["a_prime_reference"], row["b_prime_reference"] = a_ref, b_ref
+            row["error"] = abs(s["b_prime"] / b_ref - 1)
+            row["a_error"] = s["a_prime"] / a_ref - 1
+            row["detail"] = (f"a' {s['a_prime']:.3f} ({100 * row['a_error']:+.1f}%; tank-depth "
+                             f"ref {a_ref:.3f}, deep {s['a_prime_potential']:.3f}), b' "
+                             f"{s['b_prime']:.3f} (ref {b_ref:.3f}, deep "
+                             f"{s['b_prime_potential']:.3f}); A {s.get('amplitude', float('nan')):.4g} m")
     finally:
         r.close()
     if "diagnosis" in row:
@@ -240,6 +247,23 @@ NOTES = [  # what the rows' dates alone do not say; kept here so a re-run keeps 
     "2.03 / 13.50 / 105.05 (4.01 / 19.17 / 135.71). ISPH against WCSPH, rows of this session: "
     "1.55x (0.04), 1.35x (0.02), 1.28x (0.01), at the same errors as session 17 (ISPH 16.78, "
     "17.74, 18.79%; WCSPH 15.36, 17.61, 18.89%). The wave_tank rows were not re-run.",
+    "Session 26 (2026-12-20 23:02 - 23:14 UTC, alone on the cores): all sway rows again "
+    "(`--only sway_0.75 sway_1.25 --again`) with the sway cases as they now are (the sway "
+    "block's amplitude at Keulegan-Carpenter 0.08, 0.0051 m at omega' 0.75 and 0.0040 m at "
+    "1.25; no artificial viscosity on the walls, physics.viscosity.wall_factor 0; the tank "
+    "sized by sphsim/sway.py), the error now against the reference at the tank's own depth "
+    "(sphsim/finite_depth.py; the deep-water value beside it). The rows before it (sessions "
+    "4-14) used B / 20 at 0.75, the wall drag and the deep-water reference: ISPH sway_0.75 "
+    "0.02 3.13% (a' 0.516), WCSPH 10.16% (a' 0.513); sway_1.25 0.02 ISPH 5.12%, WCSPH 6.11%. "
+    "At these amplitudes (0.13-0.5 dx) WCSPH's a' is lost in its particle noise (a' 0.15-0.20 "
+    "against 0.72 at 0.75; README, sway): its rows are b' alone. The first row of the call, "
+    "ISPH sway_0.75 at dx 0.04, ran in a fresh compile cache (the package source had "
+    "changed), so its loop time counted the compilation of the loops first called inside "
+    "the loop: 41.9 s; re-run alone at 23:32 (`--only sway_0.75 --scheme isph --dx 0.04 "
+    "--again`): 7.5 s, the same error. ISPH against WCSPH, rows of this session: 0.10x / "
+    "0.06x (dx 0.04 / 0.02) of WCSPH's wall per simulated second at omega' 0.75, 0.23x / "
+    "0.08x at 1.25, with b' errors 14.4% / 1.1% against 17.1% / 8.8% and 4.7% / 6.1% against "
+    "1.2% / 5.3%.",
 ]
 
 

@@ -22,8 +22,9 @@ ISPH_PARTICLE_STEPS_PER_SECOND = 2.4e5
 BYTES_PER_PARTICLE = 17 * 8 + 3 * 8 + 64  # arrays + neighbour bins + sort scratch
 # ISPH at h = 1.3 dx: two pair lists a step (20 bytes a pair), the matrix and the AMG
 # hierarchy; 2,000-2,800 bytes a particle at the margin (docs/validation/scaling.md), growing
-# with the neighbour count (1,580 MB resident at 306,000 particles, h = 1.7 dx, wave tank)
-ISPH_BYTES_PER_PARTICLE = 2800
+# with the neighbour count (1,580 MB resident at 306,000 particles, h = 1.7 dx, wave tank);
+# since session 26 also the candidates both lists come from (12 bytes a pair, 22 a particle)
+ISPH_BYTES_PER_PARTICLE = 3100
 BASE_MEMORY = 250e6  # Python, numba, netCDF libraries
 
 

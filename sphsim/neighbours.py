@@ -287,8 +287,8 @@ def pairs_within(x, y, cand: Candidates, h: float, kernel: str,
     """The pairs within 2h at positions (x, y) among the candidates `cand`, with their kernel
     values: the list pair_list gives with the same cells (same pairs, order and values), as
     long as no particle has moved by more than cand.skin / 2 since the candidates were found.
-    About a fifth of pair_list's cost, for the ISPH step's second list after shifting
-    (docs/validation/isph_profile.md, session 26)."""
+    About half of pair_list's cost (12 against 27 ms at 95,000 particles on one thread), for
+    the ISPH step's two lists around shifting (docs/validation/isph_profile.md, session 26)."""
     n = x.size
     buf = PairBuffer() if buf is None else buf
     count, start = buf.take(n)

@@ -202,6 +202,12 @@ class ISPH(_Model):
         None, "", "velocity CFL number of the ISPH step, dt <= cfl h / max|v| (default: "
                   "solver.cfl); lets a case file shared by both schemes give ISPH its own "
                   "(docs/validation/cfl_study.md)")
+    cfl_force: Optional[Annotated[Float, Field(gt=0, le=1)]] = _f(
+        None, "", "acceleration limit of the ISPH step, dt <= cfl_force sqrt(h / max(|a|, |g|)) "
+                  "(default: solver.cfl_force); cases/sway_rectangle.yaml sets 0.5: its "
+                  "coefficients did not move with the step beyond the cycle scatter, at about "
+                  "half the cost "
+                  "(docs/validation/sway.md, session 27)")
     density_invariant: NonNeg = _f(
         0.0, "", "weight of the density-invariant source (Shao & Lo 2003) added to the "
                  "divergence-free one (0: divergence-free only)")
@@ -268,6 +274,10 @@ class Solver(_Model):
         0.25, "", "force limit: dt <= cfl_force sqrt(h / max|a|)")
     cfl_viscous: Annotated[Float, Field(gt=0, le=1)] = _f(
         0.125, "", "viscous limit: dt <= cfl_viscous h^2 / nu")
+    steps_per_period: Pos | None = _f(
+        None, "", "accuracy limit for forced motions: dt <= P / steps_per_period, P the "
+                  "shortest period of the prescribed motions (bodies, wavemaker; its highest "
+                  "harmonic); unset: no such limit (cases/sway_rectangle.yaml sets 60)")
     dt: Pos | None = _f(None, "s", "fixed time step instead of the adaptive one (checked against the limits)")
     end_time: Pos = _f(..., "s", "simulated time to run")
     settle_time: NonNeg = _f(
@@ -289,6 +299,14 @@ class Solver(_Model):
         if self.scheme == "isph" and self.isph.cfl is not None:
             return self.isph.cfl
         return self.cfl
+
+    @property
+    def force_cfl(self) -> float:
+        """The acceleration-limit number of the scheme in use: solver.isph.cfl_force for ISPH
+        when given."""
+        if self.scheme == "isph" and self.isph.cfl_force is not None:
+            return self.isph.cfl_force
+        return self.cfl_force
 
     @field_validator("density_range")
     @classmethod

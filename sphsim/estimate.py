@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .motion import period_dt
 from .particles import KIND_NAMES
 from .scene import build_scene
 
@@ -77,7 +78,7 @@ def estimate(case) -> Estimate:
     so = case.solver
     vff = math.sqrt(2 * case.g * case.fluid_depth)
     if so.scheme == "isph":  # dt from the velocity and gravity, no sound speed
-        dt_rest = so.cfl_force * math.sqrt(case.h / max(case.g, 1e-12))
+        dt_rest = so.force_cfl * math.sqrt(case.h / max(case.g, 1e-12))
         dt_moving = min(dt_rest, so.velocity_cfl * case.h / max(vff, 1e-12))
     else:
         dt_rest = so.cfl * case.h / case.c0
@@ -104,6 +105,9 @@ def estimate(case) -> Estimate:
         dt = min(dt_rest, so.velocity_cfl * case.h / max(v, 1e-12))
     else:
         dt = 0.5 * (dt_rest + dt_moving)
+    limit = period_dt(scene.motions.values(), so.steps_per_period)
+    if so.dt is None:
+        dt = min(dt, limit)
     steps = int(math.ceil((so.end_time + so.settle_time) / dt))  # settling steps too
     n = p.n
     snaps = int(so.end_time / case.output.snapshot_interval) + 2
@@ -125,6 +129,9 @@ def estimate(case) -> Estimate:
     if case.sway is not None:
         from .sway import describe
         notes.append(describe(case.sway, case.g, so.dx))
+    if math.isfinite(limit):
+        notes.append(f"solver.steps_per_period = {so.steps_per_period:g}: dt <= {limit:.3g} s "
+                     f"(the motion's period {limit * so.steps_per_period:.4g} s)")
     if case.physics.hydrostatic_split and so.scheme == "wcsph":
         notes.append(f"hydrostatic split: reference pressure rising to rho0 |g| depth over "
                      f"{case.split_onset:.3g} m below the still level")

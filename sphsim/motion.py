@@ -99,6 +99,24 @@ class Kinematics:
         return -(fx * V[0] + fy * V[1])
 
 
+def shortest_period(kinematics) -> float:
+    """The shortest period among the harmonic motions given (that of each one's highest
+    harmonic); inf when none oscillates."""
+    periods = [2.0 * math.pi / (len(k.amplitudes) * k.omega) for k in kinematics
+               if k.amplitudes and k.omega > 0]
+    return min(periods, default=math.inf)
+
+
+def period_dt(kinematics, steps_per_period) -> float:
+    """The step limit P / steps_per_period of solver.steps_per_period (inf when unset): the
+    acceleration limit of ISPH binds at a fixed fraction of sqrt(h / g) whatever the motion's
+    period, so a coarse run of a fast motion needs this one to resolve the period
+    (docs/validation/sway.md, session 27)."""
+    if steps_per_period is None:
+        return math.inf
+    return shortest_period(kinematics) / steps_per_period
+
+
 def from_config(m: Motion, centre=(0.0, 0.0)) -> Kinematics:
     """Kinematics of a configured motion; `centre` is the boundary's centre, used when the
     motion gives none."""
@@ -129,6 +147,9 @@ class Motions:
 
     def __bool__(self) -> bool:
         return bool(self.motions)
+
+    def kinematics(self):
+        return self.motions.values()
 
     def apply(self, parts: Particles, t: float) -> None:
         for tag, kin in self.motions.items():

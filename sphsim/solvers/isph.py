@@ -60,6 +60,7 @@ from ..buffers import ArrayPool
 from ..damping import apply_layers
 from ..health import Diagnosis
 from ..neighbours import PairBuffer, candidate_list, pair_list, pairs_within
+from ..motion import period_dt
 from ..particles import BOUNDARY, FLUID, LOST
 from ..terms.boundary_force import make_boundary_forces_renormalised
 from ..terms.collision import collision_control
@@ -372,13 +373,15 @@ class ISPH:
         vmax, amax = fluid_extremes(parts.u, parts.v, parts.ax, parts.ay, parts.kind)
         if not self.stepped:
             vmax = max(vmax, self.v_start)
-        dt = so.cfl_force * np.sqrt(self.h / max(amax, self.g, 1e-12))
+        dt = so.force_cfl * np.sqrt(self.h / max(amax, self.g, 1e-12))
         if vmax > 0:
             dt = min(dt, so.velocity_cfl * self.h / vmax)
         if self.nu > 0:
             dt = min(dt, so.cfl_viscous * self.h**2 / self.nu)
         if self.alpha > 0:
             dt = min(dt, so.cfl_viscous * 8.0 * self.h / (self.alpha * self.c0))
+        if self.motions is not None:
+            dt = min(dt, period_dt(self.motions.kinematics(), so.steps_per_period))
         return float(dt)
 
     def series(self) -> dict:

@@ -27,6 +27,7 @@ import numpy as np
 from ..damping import apply_layers
 from ..kernels import kernel_dwdr, kernel_id
 from ..neighbours import bin_particles
+from ..motion import period_dt
 from ..particles import BOUNDARY, FLUID, LOST
 from ..terms.continuity import continuity_pair
 from ..terms.density_diffusion import (density_diffusion_molteni2009,
@@ -319,4 +320,6 @@ class WCSPH:
             dt = min(dt, so.cfl_force * np.sqrt(self.h / amax))
         if self.nu > 0:
             dt = min(dt, so.cfl_viscous * self.h**2 / self.nu)
+        if self.motions is not None:
+            dt = min(dt, period_dt(self.motions.kinematics(), so.steps_per_period))
         return float(dt)

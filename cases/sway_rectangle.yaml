@@ -22,11 +22,9 @@
 # Reference: Frank close-fit potential flow (sphsim/potential.py, `sphsim reference`),
 #            a' = 0.145, b' = 0.859 at omega' = 1 in deep water; 0.155, 0.857 at the tank's
 #            depth of 0.62 m (sphsim/finite_depth.py; postprocess gives both).
-# solver.isph.cfl_force = 0.5: ISPH's step twice the default acceleration limit (it binds here:
-# the flow's accelerations are under g). At omega' 1.0, dx 0.005 m, cfl_force 0.125 / 0.25 /
-# 0.5 read a' 0.148 / 0.137 / 0.140 and b' 0.847 / 0.836 / 0.838, inside the cycle scatter of
-# 0.007-0.013, in 1109 / 573 / 309 s; solver.steps_per_period = 60 keeps coarse runs to at
-# least 60 steps a period (at dx 0.04 m, 25 steps a period lowered b' by 13%)
+# ISPH's step: the default acceleration limit (cfl_force 0.25; it binds here, the flow's
+# accelerations being under g). Twice that step (--set solver.isph.cfl_force=0.5) costs 28-45%
+# less but moves the coefficients at dx 0.0025 m: a' 0.144 -> 0.110 at omega' 1.0
 # (docs/validation/sway.md, session 27).
 name: sway_rectangle
 description: forced sway of a B/T = 2 rectangle at omega' = 1
@@ -39,7 +37,5 @@ physics:
   viscosity: {wall_factor: 0.0}
 solver:
   scheme: wcsph
-  steps_per_period: 60
-  isph: {cfl_force: 0.5}
 output:
   path: sway_rectangle.nc

@@ -204,9 +204,8 @@ class ISPH(_Model):
                   "(docs/validation/cfl_study.md)")
     cfl_force: Optional[Annotated[Float, Field(gt=0, le=1)]] = _f(
         None, "", "acceleration limit of the ISPH step, dt <= cfl_force sqrt(h / max(|a|, |g|)) "
-                  "(default: solver.cfl_force); cases/sway_rectangle.yaml sets 0.5: its "
-                  "coefficients did not move with the step beyond the cycle scatter, at about "
-                  "half the cost "
+                  "(default: solver.cfl_force); twice the default step moved the sway "
+                  "rectangle's a' by 24% at dx 0.0025 m and not at 0.005 "
                   "(docs/validation/sway.md, session 27)")
     density_invariant: NonNeg = _f(
         0.0, "", "weight of the density-invariant source (Shao & Lo 2003) added to the "
@@ -277,7 +276,7 @@ class Solver(_Model):
     steps_per_period: Pos | None = _f(
         None, "", "accuracy limit for forced motions: dt <= P / steps_per_period, P the "
                   "shortest period of the prescribed motions (bodies, wavemaker; its highest "
-                  "harmonic); unset: no such limit (cases/sway_rectangle.yaml sets 60)")
+                  "harmonic); unset: no such limit")
     dt: Pos | None = _f(None, "s", "fixed time step instead of the adaptive one (checked against the limits)")
     end_time: Pos = _f(..., "s", "simulated time to run")
     settle_time: NonNeg = _f(

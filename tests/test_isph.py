@@ -657,6 +657,36 @@ def test_isph_cfl_key_sets_the_velocity_limit_of_isph_only(tmp_path):
     assert load_case(CASES / "dam_break.yaml", ["solver.scheme=isph"]).solver.velocity_cfl == 0.4
 
 
+def test_isph_cfl_force_and_steps_per_period_set_the_step_of_a_forced_motion(tmp_path):
+    """solver.isph.cfl_force replaces solver.cfl_force in ISPH's acceleration limit
+    dt <= cfl_force sqrt(h / max(|a|, g)) and leaves WCSPH's step alone; solver.steps_per_period
+    caps dt at the motion's period over that number."""
+    from sphsim.motion import Kinematics, period_dt, shortest_period
+    dts = {}
+    for scheme, sets in (("isph", ()), ("isph", ("solver.isph.cfl_force=0.5",)),
+                         ("isph", ("solver.isph.cfl_force=0.5", "solver.steps_per_period=60")),
+                         ("wcsph", ()), ("wcsph", ("solver.isph.cfl_force=0.1",))):
+        case = load_case(CASES / "sway_rectangle.yaml", [f"solver.scheme={scheme}",
+                                                         "solver.dx=0.04",
+                                                         f"output.path={tmp_path / 'r.nc'}",
+                                                         *sets])
+        sim = Simulation(case, overwrite=True)
+        sim.solver.prepare(sim.state)
+        sim.solver.stepped = True  # past the first step's start-up velocity
+        dts[scheme, sets] = sim.solver.stable_dt(sim.state.particles, case.solver)
+    h, g = 1.3 * 0.04, 9.81
+    period = 2 * math.pi / (1.0 / math.sqrt(0.4 / (2 * g)))  # omega' = 1
+    assert dts["isph", ()] == pytest.approx(0.25 * math.sqrt(h / g), rel=1e-9)
+    assert dts["isph", ("solver.isph.cfl_force=0.5",)] == pytest.approx(
+        0.5 * math.sqrt(h / g), rel=1e-9)
+    assert dts["isph", ("solver.isph.cfl_force=0.5", "solver.steps_per_period=60")] == (
+        pytest.approx(period / 60, rel=1e-9))  # 0.5 sqrt(h / g) is period / 25 here
+    assert dts["wcsph", ()] == dts["wcsph", ("solver.isph.cfl_force=0.1",)]
+    two = Kinematics(axis=0, omega=2.0, amplitudes=[0.1, 0.02], phases=[0.0, 0.0])
+    assert shortest_period([two, Kinematics()]) == pytest.approx(math.pi / 2)
+    assert period_dt([two], None) == math.inf and period_dt([Kinematics()], 10) == math.inf
+
+
 def test_amg_failure_falls_back_to_jacobi_cg(system, monkeypatch):
     """When CG with a fresh AMG hierarchy does not converge, Jacobi-preconditioned CG (four
     times the iterations) solves the system and the fallback is counted; when the AMG set-up

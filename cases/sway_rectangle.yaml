@@ -23,7 +23,7 @@
 #            a' = 0.145, b' = 0.859 at omega' = 1 in deep water; 0.155, 0.857 at the tank's
 #            depth of 0.62 m (sphsim/finite_depth.py; postprocess gives both).
 # ISPH's step: the default acceleration limit (cfl_force 0.25; it binds here, the flow's
-# accelerations being under g). Twice that step (--set solver.isph.cfl_force=0.5) costs 28-45%
+# accelerations being under g). Twice that step (--set solver.isph.cfl_force=0.5) costs 28-46%
 # less but moves the coefficients at dx 0.0025 m: a' 0.144 -> 0.110 at omega' 1.0
 # (docs/validation/sway.md, session 27).
 name: sway_rectangle

@@ -404,6 +404,10 @@ class Sway(_Model):
     depth_factor: Annotated[Float, Field(gt=0, le=5)] = _f(
         0.5, "wave lengths", "water depth (at least 3 T): 0.5 L gives tanh(kd) = 0.996, deep "
                              "water for the reference")
+    depth: Pos | None = _f(
+        None, "m", "water depth, given outright (default: depth_factor L, at least 3 T); "
+                   "must exceed the draft: a shallow tank is how the finite-depth reference "
+                   "is checked (docs/validation/sway.md, session 28)")
     side_factor: Annotated[Float, Field(gt=0, le=10)] = _f(
         1.0, "wave lengths", "free water between the body and each damping layer (at least B)")
     damping_factor: Annotated[Float, Field(gt=0, le=10)] = _f(
@@ -420,6 +424,8 @@ class Sway(_Model):
             self.__dict__["draft"] = 0.5 * self.beam  # no re-validation
         elif self.draft is None:
             raise ValueError("a rectangle needs its draft")
+        if self.depth is not None and self.depth <= self.draft:
+            raise ValueError(f"depth {self.depth:g} m must exceed the draft {self.draft:g} m")
         return self
 
 

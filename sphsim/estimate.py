@@ -127,8 +127,9 @@ def estimate(case) -> Estimate:
                          f"{1.0 - math.exp(-ki * wm.wavelength):.1%} of the height a "
                          f"wave length (Hunt 1952); physics.viscosity.wall_factor=0 removes it")
     if case.sway is not None:
-        from .sway import describe
+        from .sway import describe, reference_note
         notes.append(describe(case.sway, case.g, so.dx))
+        notes.append(reference_note(case.sway, case.g, so.dx))
     if math.isfinite(limit):
         notes.append(f"solver.steps_per_period = {so.steps_per_period:g}: dt <= {limit:.3g} s "
                      f"(the motion's period {limit * so.steps_per_period:.4g} s)")

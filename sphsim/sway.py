@@ -3,7 +3,7 @@ the tank, body, damping layers, dx and run length a sway case needs, so that eac
 a sweep pays only for what it needs (long waves need a long, deep tank; short ones do not).
 
 Deep-water radiated waves have length L = 2 pi g / omega^2 and group speed c_g = g / (2 omega).
-- depth d = max(depth_factor L, 3 T): at d = L / 2, tanh(k d) = 0.996, so the deep-water
+- depth d = max(depth_factor L, 3 T) unless `depth` gives it: at d = L / 2, tanh(k d) = 0.996, so the deep-water
   potential-flow reference (sphsim/potential.py) holds;
 - each side: free water max(side_factor L, B) between the body and a damping layer of
   damping_factor L at each end (damping.ends = [left, right]);
@@ -49,7 +49,7 @@ def sizing(sw, g: float = 9.81, dx: float | None = None) -> dict:
     def snap(v):
         return max(1, round(v / dx)) * dx
 
-    depth = snap(max(sw.depth_factor * L, 3.0 * sw.draft))
+    depth = snap(sw.depth if sw.depth is not None else max(sw.depth_factor * L, 3.0 * sw.draft))
     side = snap(max(sw.side_factor * L, sw.beam))
     layer = snap(sw.damping_factor * L)
     length = 2.0 * (side + layer) + sw.beam
@@ -159,3 +159,30 @@ def describe(sw, g: float = 9.81, dx: float | None = None) -> str:
             f"{s['dx']:.4g} m (proposed: T / {sw.draft_cells:g}), amplitude "
             f"{s['amplitude']:.4g} m (B / {sw.beam / s['amplitude']:.3g}, {s['amplitude'] / s['dx']:.2g} dx), "
             f"end time {s['end_time']:.4g} s")
+
+
+def reference_note(sw, g: float = 9.81, dx: float | None = None) -> str:
+    """Lines for `sphsim check`: the potential-flow reference in deep water (Frank panels,
+    sphsim/potential.py) and, for a rectangle, at the tank's own depth (sphsim/finite_depth.py),
+    so that the depth's effect is seen before the run; and when the end walls' reflections
+    are back at the body at the group speed of that depth (the run's window, postprocess,
+    assumes deep water: in a shallow tank the waves travel faster)."""
+    from . import potential as pt
+    from .theory import group_speed
+    s = sizing(sw, g, dx)
+    ref = pt.solve(pt.section(sw.section, sw.beam, sw.draft), s["omega"], g)
+    line = (f"reference: a' {ref['a22_prime']:.4g}, b' {ref['b22_prime']:.4g} in deep water "
+            f"(Frank panels{', irregular frequency near' if ref['irregular'] else ''})")
+    if sw.section == "rectangle":
+        from .finite_depth import rectangle_sway
+        fd = rectangle_sway(sw.beam, sw.draft, s["depth"], s["omega"], g)
+        line += (f"; at the tank's depth {s['depth']:.4g} m a' {fd['a22_prime']:.4g} "
+                 f"({fd['a22_prime'] / ref['a22_prime'] - 1:+.1%}), b' {fd['b22_prime']:.4g} "
+                 f"({fd['b22_prime'] / ref['b22_prime'] - 1:+.1%}) (eigenfunctions)")
+    back = 2.0 * (s["side"] + s["layer"]) / float(group_speed(s["omega"], s["depth"], g))
+    line += (f"\nreflections from the end walls back at the body at t = {back:.4g} s (group "
+             f"speed at this depth), the run ends at {s['end_time']:.4g} s")
+    if back < s["end_time"] - 0.5 * s["period"]:  # deep water puts them at the end
+        line += (f": the last {s['end_time'] - back:.3g} s may hold them; a longer "
+                 f"sway.side_factor or postprocess --window keeps them out")
+    return line

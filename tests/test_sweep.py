@@ -91,6 +91,34 @@ def test_sway_sizing_follows_the_wave_length():
     strong = case_from_text(SWAY + "damping:\n  r_max: 20.0\n")
     assert strong.damping.r_max == 20.0 and strong.damping.ends == ["left", "right"]
     assert strong.damping.length == case.damping.length
+    # a depth given outright wins over depth_factor and the 3 T floor, snapped to dx
+    shallow = case_from_text(SWAY.replace("omega_prime: 1.0", "omega_prime: 1.0\n  depth: 0.305"))
+    assert shallow.fluid[0].y[1] == pytest.approx(0.30)
+    assert shallow.fluid[0].y[1] - shallow.boundaries[0].y[0] == pytest.approx(0.2)
+    with pytest.raises(CaseError, match="depth"):
+        case_from_text(SWAY.replace("omega_prime: 1.0", "omega_prime: 1.0\n  depth: 0.15"))
+
+
+def test_check_gives_the_reference_at_the_tank_depth_and_warns_of_early_reflections():
+    """`sphsim check` on a sway case: the deep-water and the tank-depth reference side by
+    side, and a warning when the end walls' reflections, at the group speed of a shallow
+    tank's depth, are back before the run ends (at depth 0.3 m, k d = 1.6, c_g is 16% above
+    its deep value)."""
+    from sphsim.finite_depth import rectangle_sway
+    from sphsim.sway import reference_note
+    deep = case_from_text(SWAY)
+    shallow = case_from_text(SWAY.replace("omega_prime: 1.0", "omega_prime: 1.0\n  depth: 0.3"))
+    for case, warned in ((deep, False), (shallow, True)):
+        note = reference_note(case.sway, case.g)
+        fd = rectangle_sway(0.4, 0.2, case.fluid[0].y[1], case.boundaries[0].motion.omega)
+        assert f"a' {fd['a22_prime']:.4g}" in note and f"b' {fd['b22_prime']:.4g}" in note
+        assert ("may hold them" in note) == warned
+    assert "(-17." in reference_note(shallow.sway, shallow.g)
+    longer = case_from_text(SWAY.replace("omega_prime: 1.0",
+                                         "omega_prime: 1.0\n  depth: 0.3\n  side_factor: 1.35"))
+    assert "may hold them" not in reference_note(longer.sway, longer.g)
+    r = runner.invoke(app, ["check", str(CASES / "sway_rectangle.yaml")])
+    assert r.exit_code == 0 and "at the tank's depth" in r.output
 
 
 def test_sway_amplitude_keeps_the_radiated_waves_linear():

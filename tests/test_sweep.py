@@ -113,7 +113,12 @@ def test_check_gives_the_reference_at_the_tank_depth_and_warns_of_early_reflecti
         fd = rectangle_sway(0.4, 0.2, case.fluid[0].y[1], case.boundaries[0].motion.omega)
         assert f"a' {fd['a22_prime']:.4g}" in note and f"b' {fd['b22_prime']:.4g}" in note
         assert ("may hold them" in note) == warned
-    assert "(-17." in reference_note(shallow.sway, shallow.g)
+    from sphsim import potential as pt
+    deep_ref = pt.solve(pt.section("rectangle", 0.4, 0.2, 120), shallow.boundaries[0].motion.omega)
+    fd = rectangle_sway(0.4, 0.2, 0.3, shallow.boundaries[0].motion.omega)
+    assert fd["a22_prime"] / deep_ref["a22_prime"] < 0.85  # the bed's effect is large here
+    assert f"({fd['a22_prime'] / deep_ref['a22_prime'] - 1:+.1%})" in reference_note(
+        shallow.sway, shallow.g)
     longer = case_from_text(SWAY.replace("omega_prime: 1.0",
                                          "omega_prime: 1.0\n  depth: 0.3\n  side_factor: 1.35"))
     assert "may hold them" not in reference_note(longer.sway, longer.g)

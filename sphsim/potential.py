@@ -35,6 +35,7 @@ import numpy as np
 from scipy.special import exp1
 
 GAUSS = np.polynomial.legendre.leggauss(8)
+REFERENCE_PANELS = 120  # the panels of the reference postprocess and sphsim check give
 
 
 @dataclass

@@ -170,9 +170,9 @@ def reference_note(sw, g: float = 9.81, dx: float | None = None) -> str:
     from . import potential as pt
     from .theory import group_speed
     s = sizing(sw, g, dx)
-    ref = pt.solve(pt.section(sw.section, sw.beam, sw.draft, 120), s["omega"], g)
+    ref = pt.solve(pt.section(sw.section, sw.beam, sw.draft, pt.REFERENCE_PANELS), s["omega"], g)
     line = (f"reference: a' {ref['a22_prime']:.4g}, b' {ref['b22_prime']:.4g} in deep water "
-            f"(Frank, 120 panels{', irregular frequency near' if ref['irregular'] else ''})")
+            f"(Frank, {pt.REFERENCE_PANELS} panels{', irregular frequency near' if ref['irregular'] else ''})")
     if sw.section == "rectangle":
         from .finite_depth import rectangle_sway
         fd = rectangle_sway(sw.beam, sw.draft, s["depth"], s["omega"], g)

@@ -52,10 +52,11 @@ def radiation_coefficients(t, force, amplitude, omega, window=None, rho=1000.0, 
     return out
 
 
-def section_of(boundary, draft: float, panels: int = 120):
+def section_of(boundary, draft: float, panels: int | None = None):
     """The potential-flow section of a boundary floating at `draft`."""
     from .. import potential as pt
-    return pt.section(boundary.shape, boundary.x[1] - boundary.x[0], draft, panels)
+    return pt.section(boundary.shape, boundary.x[1] - boundary.x[0], draft,
+                      panels or pt.REFERENCE_PANELS)
 
 
 def sway_analysis(res, window=None) -> list[dict]:

@@ -70,6 +70,23 @@ NOTES = [
     "case: at fine dx the wave tank's ISPH step is velocity-limited too (h / max|v| near the "
     "force limit at dx 0.01), and its wave-height results were not re-run at a longer step.",
     "",
+    "Session 30 (2026-12-21), cfl 0.8, 0.6 and 0.4 again at dx 0.01 (the 0.4 row replaces "
+    "session 14's 1456 steps, 305.9 s, 17.1 CG iterations, 691 builds, pass: the solver "
+    "changes of sessions 15-19 since cut the iterations and rebuilds). The step stays "
+    "velocity-limited at every CFL number (the median dt of each 0.2 s equals cfl h / "
+    "max|v| within 1%), but a longer step does not pay beyond 0.6. At 0.8 the splash throws "
+    "single particles at 43-62 m/s after t = 0.8 s (14.6 m/s at most at 0.6), and their "
+    "velocity limit makes the last 0.2 s take 443 steps against 324: 936 steps against 972 "
+    "in all. At 0.6 the front error (19.3%) is above WCSPH's 18.9% at this dx "
+    "(speed_vs_error.md), so 0.6 does not meet issue 4's 'equal or smaller error' either. "
+    "All three lose 1-2 particles through the open top at 4 m (the jet at 12 m/s upward, "
+    "x 3.2-3.9 m), none through a wall. The wall times of this call are not comparable with "
+    "one another: the cfl 0.4 run took 135 ms a step at 11.1 CG iterations, the cfl 0.6 run "
+    "89 ms at 11.8 (the machine's speed varied during the call; `scripts/profile_isph.py` "
+    "on the t = 0.5 s state gave 71-76 ms a step the same hour). So the velocity CFL "
+    "does not take ISPH to 3x WCSPH on the dam break: at most 1.5x fewer steps than the case's "
+    "0.4, at a larger error.",
+    "",
     "Timings vary from session to session on this machine: the dx 0.02, cfl 0.2 run took "
     "41.2 s in session 12 (02:51 UTC, the speed_vs_error.md row it then had), 54.7 s at 22:57 "
     "UTC in the 3 m tank and 64.2 s here, each alone on the cores; compare rows of one call.",

@@ -747,6 +747,30 @@ def _check_structure(data: Any, *, source: str, lines: dict) -> None:
                 stack.append((v, path + (k,), False))
 
 
+def _ordered_errors(errs: list, lines: dict) -> list:
+    """Unknown keys first (a misspelt key is also reported as the key it meant, missing),
+    then in the order of the file's lines."""
+    def key(err):
+        line = _line_of(lines, tuple(err["loc"]))
+        return (err["type"] != "extra_forbidden", line if line is not None else 1 << 30)
+    return sorted(errs, key=key)
+
+
+def _also(rest: list, lines: dict, shown: int = 3) -> str:
+    """The other problems, named by key and line, so that one message lists what to fix."""
+    if not rest:
+        return ""
+    parts = []
+    for err in rest[:shown]:
+        loc = tuple(err["loc"])
+        top_missing = err["type"] == "missing" and len(loc) == 1
+        line = None if top_missing else _line_of(lines, loc)
+        where = f"'{_path_str(loc)}'" + (f" (line {line})" if line else "")
+        parts.append(f"{where} {_describe_error(err)}")
+    tail = f" and {len(rest) - shown} more" if len(rest) > shown else ""
+    return f"; also {len(rest)} more problem(s): " + "; ".join(parts) + tail
+
+
 def case_from_dict(data: Any, *, source: str = "<case>", lines: dict | None = None,
                    overridden: set | None = None) -> Case:
     """Validate a raw mapping into a Case, translating errors into one CaseError."""
@@ -762,12 +786,11 @@ def case_from_dict(data: Any, *, source: str = "<case>", lines: dict | None = No
             data = expand_sway(data)
         case = Case.model_validate(data)
     except ValidationError as e:
-        errs = e.errors()
+        errs = _ordered_errors(e.errors(), lines)
         first = errs[0]
         loc = tuple(first["loc"])
         src = "--set" if _from_override(loc, overridden, lines) else source
-        more = f" (and {len(errs) - 1} more problem(s))" if len(errs) > 1 else ""
-        raise CaseError(_describe_error(first) + more, path=_path_str(loc) or None,
+        raise CaseError(_describe_error(first) + _also(errs[1:], lines), path=_path_str(loc) or None,
                         line=_line_of(lines, loc) if src == source else None, source=src) from None
     except RecursionError:
         raise CaseError("the case is nested too deeply", source=source) from None

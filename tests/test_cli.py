@@ -2,6 +2,8 @@
 
 import json
 
+import pytest
+
 from typer.testing import CliRunner
 
 from sphsim.cli import app
@@ -69,6 +71,15 @@ def test_postprocess_corrupt_or_missing_file(tmp_path):
     assert r.exit_code == 2 and "not found" in r.output
     r = runner.invoke(app, ["info", str(bad)])
     assert r.exit_code == 2 and "not a readable sphsim result" in r.output
+
+
+@pytest.mark.parametrize("content", [b"", b"t,x\n0,1\n"])
+def test_an_empty_or_foreign_result_file_is_named_as_such(tmp_path, content):
+    bad = tmp_path / "bad.nc"
+    bad.write_bytes(content)
+    r = runner.invoke(app, ["postprocess", str(bad)])
+    assert r.exit_code == 2 and "Traceback" not in r.output
+    assert f"does not start with a NetCDF or HDF5 signature ({len(content[:8])} byte(s)" in r.output
 
 
 def test_resume_without_checkpoint_is_clear(tmp_path):

@@ -405,3 +405,20 @@ def test_cli_check_valid_case(name):
                             "--set", "solver.dx=0.05"])
     assert r.exit_code == 0, r.output
     assert "particles: fluid" in r.stdout and "steps:" in r.stdout and r.stderr == ""
+
+
+def test_a_misspelt_section_is_named_first_and_the_missing_one_after(tmp_path):
+    """A misspelt key is also reported by pydantic as the key it meant, missing: the message
+    leads with the misspelling (the thing to fix) and names the missing key after it."""
+    e = error(tmp_path, BASE.replace("solver:", "solverr:"))
+    assert (e.path, e.line) == ("solverr", L_SOLVER)
+    assert "did you mean 'solver'" in e.message
+    assert "also 1 more problem(s): 'solver' required key is missing" in e.message
+
+
+def test_every_bad_value_is_named_with_its_line(tmp_path):
+    text = BASE.replace("length: 1.0", "length: -1.0").replace("dx: 0.05", "dx: -0.05")
+    e = error(tmp_path, text)
+    assert (e.path, e.line) == ("domain.length", L_LENGTH)
+    assert f"'solver.dx' (line {L_DX}) Input should be greater than 0 (got -0.05)" in e.message
+    assert "\n" not in str(e)

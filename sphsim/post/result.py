@@ -28,11 +28,22 @@ def open_result(path) -> Result:
     path = Path(path)
     if not path.exists():
         raise CaseError(f"result file not found: {path}")
+    with open(path, "rb") as f:
+        head = f.read(8)
+    if not head.startswith((b"\x89HDF\r\n\x1a\n", b"CDF")):
+        raise CaseError(f"{path} is not a readable sphsim result (NetCDF4) file: it does not "
+                        f"start with a NetCDF or HDF5 signature ({len(head)} byte(s) read; "
+                        "empty, cut at the start, or another kind of file)")
+    snaps = None
     try:
         snaps = xr.open_dataset(path)
         series = xr.open_dataset(path, group="series")
     except Exception as e:  # netCDF4/HDF5 raise OSError, ValueError or KeyError on damage
-        raise CaseError(f"{path} is not a readable sphsim result (NetCDF4) file: {e}") from None
+        if snaps is not None:
+            snaps.close()
+        reason = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        raise CaseError(f"{path} is not a readable sphsim result (NetCDF4) file: {reason} "
+                        "(damaged or cut short)") from None
     yaml_text = snaps.attrs.get("case_yaml")
     if not yaml_text:
         raise CaseError(f"{path} has no case_yaml attribute: not a sphsim result file")

@@ -756,15 +756,17 @@ def _ordered_errors(errs: list, lines: dict) -> list:
     return sorted(errs, key=key)
 
 
-def _also(rest: list, lines: dict, shown: int = 3) -> str:
-    """The other problems, named by key and line, so that one message lists what to fix."""
+def _also(rest: list, lines: dict, overridden: set, shown: int = 3) -> str:
+    """The other problems, named by key and line (none for a top-level key that is missing or
+    a value from --set), so that one message lists what to fix."""
     if not rest:
         return ""
     parts = []
     for err in rest[:shown]:
         loc = tuple(err["loc"])
         top_missing = err["type"] == "missing" and len(loc) == 1
-        line = None if top_missing else _line_of(lines, loc)
+        no_line = top_missing or _from_override(loc, overridden, lines)
+        line = None if no_line else _line_of(lines, loc)
         where = f"'{_path_str(loc)}'" + (f" (line {line})" if line else "")
         parts.append(f"{where} {_describe_error(err)}")
     tail = f" and {len(rest) - shown} more" if len(rest) > shown else ""
@@ -790,7 +792,8 @@ def case_from_dict(data: Any, *, source: str = "<case>", lines: dict | None = No
         first = errs[0]
         loc = tuple(first["loc"])
         src = "--set" if _from_override(loc, overridden, lines) else source
-        raise CaseError(_describe_error(first) + _also(errs[1:], lines), path=_path_str(loc) or None,
+        raise CaseError(_describe_error(first) + _also(errs[1:], lines, overridden),
+                        path=_path_str(loc) or None,
                         line=_line_of(lines, loc) if src == source else None, source=src) from None
     except RecursionError:
         raise CaseError("the case is nested too deeply", source=source) from None

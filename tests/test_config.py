@@ -422,3 +422,11 @@ def test_every_bad_value_is_named_with_its_line(tmp_path):
     assert (e.path, e.line) == ("domain.length", L_LENGTH)
     assert f"'solver.dx' (line {L_DX}) Input should be greater than 0 (got -0.05)" in e.message
     assert "\n" not in str(e)
+
+
+def test_a_second_problem_from_set_is_named_without_a_file_line(tmp_path):
+    path = write(tmp_path, BASE.replace("dx: 0.05", "dx: -0.05"))
+    r = CliRunner().invoke(app, ["check", str(path), "--set", "solver.end_time=-1"])
+    assert r.exit_code == 2
+    assert f"case.yaml:{L_DX}, key 'solver.dx'" in r.output
+    assert "also 1 more problem(s): 'solver.end_time' Input should be greater" in r.output

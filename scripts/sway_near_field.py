@@ -1,9 +1,11 @@
 """Where a sway run's force departs from potential flow: the pressure on the body and the free
 surface beside it, split into the parts in phase with the displacement (added mass) and with
 the velocity (damping), each set beside the deep-water potential flow of the same section
-(sphsim/potential.py, `field_potential`).
+(sphsim/potential.py, `field_potential`), or for a rectangle the potential flow at the tank's
+own depth (sphsim/finite_depth.py, `rectangle_sway_field`; the default for rectangles, `--deep`
+for the deep-water one).
 
-    python scripts/sway_near_field.py RESULT.nc [--out PREFIX]
+    python scripts/sway_near_field.py RESULT.nc [--out PREFIX] [--deep] [--map]
 
 The run needs snapshots at least 8 per period (`--set output.snapshot_interval=...`). Over the
 postprocess window (sphsim/post/coefficients.py) each wetted body particle of the outer layer
@@ -14,7 +16,18 @@ outline. The surface is the top fluid particle of each dx-wide column plus dx / 
 the body's walls sweep left out), fitted the same way, against eta = (omega^2 / g) A (Re phi,
 -Im phi) at y = 0. From the wall pressures alone, a' = -sum ps n_x ds / (rho A omega^2 A0),
 to set beside the postprocess value (the pair-sum force). Writes PREFIX.csv (every point),
-PREFIX.md (summary) and PREFIX.png."""
+PREFIX.md (summary) and PREFIX.png.
+
+With --map the dynamic pressure p - rho g (level - y) of the fluid particles is binned in cells
+of 2 dx over the body's neighbourhood (2 B each side, down to the bed or 2 B), fitted the same
+way in each cell and set beside the potential flow at the cell's centre: PREFIX_map.png and
+PREFIX_map.csv, and a table of the mean errors by region in units of the largest in-phase
+reference value on the map: where in the water the run's added-mass pressure departs.
+
+A run made with `--set output.wall_loads=true` also gets its force taken apart along the hull:
+each body particle's recorded load, fitted at the times it belongs to and summed by height,
+beside potential flow's side pressure over the same heights (PREFIX_hull.csv and a table).
+Rectangles only."""
 
 from __future__ import annotations
 
@@ -28,7 +41,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from sphsim import potential as pt  # noqa: E402
-from sphsim.post.coefficients import section_of, sway_analysis  # noqa: E402
+from sphsim.finite_depth import rectangle_sway_field  # noqa: E402
+from sphsim.post.coefficients import sway_analysis  # noqa: E402
 from sphsim.post.result import open_result  # noqa: E402
 from sphsim.post.waves import harmonic_fit  # noqa: E402
 
@@ -39,7 +53,26 @@ def fit(t, omega, values):
     return sin[0], cos[0]
 
 
-def analyse(path):
+def reference_field(r, depth, deep, g):
+    """phi(x, y) of the reference the run is held to, and its a', b', and a label."""
+    beam, draft, w = r["beam"], r["draft"], r["omega"]
+    ref = pt.solve(pt.section(r["section"], beam, draft), w, g)
+    out = {"area": ref["a22"] / ref["a22_prime"]}
+    if deep or r["section"] == "circle" or not depth > draft:
+        out.update(phi=lambda x, y: pt.field_potential(ref, x, y, g), a=ref["a22_prime"],
+                   b=ref["b22_prime"], wave=ref["wave_ratio"], label="deep-water potential flow")
+        return out
+    from sphsim.finite_depth import rectangle_sway
+    fd = rectangle_sway(beam, draft, depth, w, g)
+    phi = lambda x, y: rectangle_sway_field(beam, draft, depth, w, x, y, g)  # noqa: E731
+    far = 0.5 * beam + 3 * 2 * math.pi / fd["kh"] * depth  # three wave lengths out
+    out.update(phi=phi, a=fd["a22_prime"], b=fd["b22_prime"],
+               wave=float(abs(w * w / g * phi(np.array([far]), 0.0)[0])),
+               label=f"potential flow at the tank's depth, {depth:.3g} m")
+    return out
+
+
+def analyse(path, deep=False, cell_map=False):
     res = open_result(path)
     sway = sway_analysis(res)
     if not sway:
@@ -87,10 +120,10 @@ def analyse(path):
         nrm = np.where(side[:, None], np.c_[np.sign(bx), 0 * bx], np.c_[0 * bx, -np.ones_like(bx)])
         on = np.where(side[:, None], np.c_[np.sign(bx) * 0.5 * beam, by], np.c_[bx, -draft + 0 * bx])
     outer = (np.abs(inside - 0.5 * dx) < 0.25 * dx) & (by < 0)
-    ref = pt.solve(section_of(body, draft), w, g)
-    area = ref["a22"] / ref["a22_prime"]
-    phi_w = pt.field_potential(ref, on[outer, 0] + 1e-3 * nrm[outer, 0],
-                               on[outer, 1] + 1e-3 * nrm[outer, 1], g)
+    depth = level - min(b.y[0] for b in case.fluid)
+    ref = reference_field(r, depth, deep, g)
+    area = ref["area"]
+    phi_w = ref["phi"](on[outer, 0] + 1e-3 * nrm[outer, 0], on[outer, 1] + 1e-3 * nrm[outer, 1])
     ps, pc = fit(tt, w, P[:, ib[outer]])
     scale = rho * A * w * w
     wet = 2 * draft + beam if body.shape != "circle" else math.pi * 0.5 * beam
@@ -117,17 +150,176 @@ def analyse(path):
     keep &= np.all(np.isfinite(eta), axis=0)
     es, ec = fit(tt, w, eta[:, keep])
     xs = cols[keep] - xc
-    phi_s = pt.field_potential(ref, xs, 0.0, g)
+    phi_s = ref["phi"](xs, 0.0)
     surf = {"x": xs, "sph": (es / A, ec / A), "pot": (w * w / g * phi_s.real,
                                                       -w * w / g * phi_s.imag)}
     far = (np.abs(xs) > 0.5 * beam + 0.5 * L) & (np.abs(xs) < 0.5 * beam + L)
     wave = {"sph": float(np.hypot(es[far], ec[far]).mean() / A) if far.any() else float("nan"),
-            "pot": ref["wave_ratio"]}
-    return r, ref, wall, surf, wave, per_period
+            "pot": ref["wave"]}
+    hull = None
+    if "wall_force_x" in res.snapshots and body.shape != "circle":
+        ft = res.snapshots["force_time"].values[fr].astype(float)
+        FX = res.snapshots["wall_force_x"].values[fr][:, ib].astype(float)
+        hull = hull_loads(ft, FX, by, bx, beam, draft, dx, A, w, rho, area, ref["phi"])
+    field = None
+    if cell_map:
+        field = pressure_map(X, Y, P, tt, iw, xc, level, depth, beam, draft, A, w, rho, g, dx,
+                             ref["phi"])
+    return r, ref, wall, surf, wave, per_period, field, hull
 
 
-def write(path, prefix, note=None):
-    r, ref, wall, surf, wave, per_period = analyse(path)
+def hull_loads(ft, FX, by, bx, beam, draft, dx, A, w, rho, area, phi):
+    """The body particles' recorded x loads (output.wall_loads) fitted per particle at the
+    times they belong to, summed in bands of dx by the particle's height: where on the hull
+    the force's added-mass (in phase with x) and damping parts come from, in a' and b' units,
+    beside potential flow's -2 Re phi (B / 2, y) dy / A0 (and -2 omega Im phi ...) for the
+    band (both sides; the keel's bands carry no x load in potential flow). Rectangles only."""
+    fs, fc = fit(ft, w, FX)
+    edges = np.arange(0.0, -draft - 1e-9, -dx)[::-1]  # the body's particles lie inside it
+    band = np.digitize(by, edges) - 1
+    nb = edges.size - 1
+    sa = np.bincount(band.clip(0, nb - 1), fs, nb) / (rho * A * w * w * area)
+    sb = -np.bincount(band.clip(0, nb - 1), fc, nb) / (rho * A * w * area) * math.sqrt(beam / 19.62)
+    mid = 0.5 * (edges[1:] + edges[:-1])
+    n = 20  # points a band for the reference's integral
+    ra = np.zeros(nb)
+    rb = np.zeros(nb)
+    for k in range(nb):
+        lo, hi = max(edges[k], -draft), min(edges[k + 1], 0.0)
+        if hi <= lo:
+            continue
+        yy = lo + (np.arange(n) + 0.5) / n * (hi - lo)
+        ph = phi(np.full(n, 0.5 * beam + 1e-6), yy)
+        ra[k] = -2 * ph.real.sum() * (hi - lo) / n / area
+        rb[k] = -2 * w * ph.imag.sum() * (hi - lo) / n / area * math.sqrt(beam / 19.62)
+    return {"y": mid, "sph": (sa, sb), "pot": (ra, rb), "total": (sa.sum(), sb.sum())}
+
+
+def hull_summary(hull, draft, dx):
+    y = hull["y"]
+    bands = (("top 2 dx (contact line)", y > -2 * dx),
+             ("2 dx to T / 2", (y <= -2 * dx) & (y > -0.5 * draft)),
+             ("T / 2 to T - 2 dx", (y <= -0.5 * draft) & (y > -draft + 2 * dx)),
+             ("last 2 dx above the keel, with the keel's layers", y <= -draft + 2 * dx))
+    out = [f"Hull loads (output.wall_loads; body particles' x loads fitted each, summed by "
+           f"height in bands of dx, both sides): a' and b' by part of the hull, against "
+           f"potential flow's pressure on the side over the same heights. Sum over the hull: "
+           f"a' {hull['total'][0]:.4f}, b' {hull['total'][1]:.4f}.", "",
+           "| part of the hull | a' run | a' potential | b' run | b' potential |",
+           "|---|---|---|---|---|"]
+    for lab, sel in bands:
+        out.append(f"| {lab} | {hull['sph'][0][sel].sum():+.4f} | {hull['pot'][0][sel].sum():+.4f}"
+                   f" | {hull['sph'][1][sel].sum():+.4f} | {hull['pot'][1][sel].sum():+.4f} |")
+    return out
+
+
+def pressure_map(X, Y, P, tt, iw, xc, level, depth, beam, draft, A, w, rho, g, dx, phi):
+    """The fluid's dynamic pressure in cells of 2 dx near the body, fitted per cell to its
+    first harmonic, beside the reference's; cells the body's walls or the surface leave empty
+    in any frame are left out. Parts in units of rho A omega^2 (metres), as on the walls."""
+    c = 2 * dx
+    x0, x1 = -2.5 * beam, 2.5 * beam
+    y0 = max(-depth, -2.5 * beam)
+    nx, ny = int(round((x1 - x0) / c)), int(round(-y0 / c))
+    n = nx * ny
+    sums = np.zeros((len(tt), n))
+    counts = np.zeros((len(tt), n))
+    for k in range(len(tt)):
+        x, y = X[k, iw] - xc, Y[k, iw] - level
+        pd = P[k, iw] - rho * g * np.maximum(-y, 0.0)
+        i, j = np.floor((x - x0) / c).astype(int), np.floor((y - y0) / c).astype(int)
+        ok = (i >= 0) & (i < nx) & (j >= 0) & (j < ny)
+        idx = j[ok] * nx + i[ok]
+        sums[k] = np.bincount(idx, pd[ok], n)
+        counts[k] = np.bincount(idx, None, n)
+    cx = x0 + (np.arange(nx) + 0.5) * c
+    cy = y0 + (np.arange(ny) + 0.5) * c
+    CX, CY = np.meshgrid(cx, cy)
+    CX, CY = CX.ravel(), CY.ravel()
+    clear = (np.abs(CX) >= 0.5 * beam + A + c) | (CY <= -draft - c)
+    full = np.all(counts > 0, axis=0) & clear & (CY < -c)
+    mean = sums[:, full] / counts[:, full]
+    ps, pc = fit(tt, w, mean)
+    ph = phi(CX[full], CY[full])
+    scale = rho * A * w * w
+    return {"x": CX[full], "y": CY[full], "sph": (ps / scale, pc / scale),
+            "pot": (ph.real, -ph.imag), "cell": c, "extent": (x0, x1, y0)}
+
+
+def map_summary(field, r):
+    """Mean in-phase and quadrature errors by region, in units of the largest in-phase
+    reference value on the map."""
+    B, T = r["beam"], r["draft"]
+    x, y = np.abs(field["x"]), field["y"]
+    sgn = np.sign(field["x"])  # the sway pressure is odd in x: fold the left side onto the right
+    scale = np.abs(field["pot"][0]).max()
+    regions = (("beside the body, within B / 4 of its side", (x < 0.75 * B) & (x >= 0.5 * B)),
+               ("under the keel, within B / 4", (x < 0.5 * B) & (y > -T - 0.25 * B)),
+               ("under the keel, deeper", (x < 0.5 * B) & (y <= -T - 0.25 * B)),
+               ("B / 4 to B from the side, above the keel", (x >= 0.75 * B) & (x < 1.5 * B)
+                & (y > -T)),
+               ("B / 4 to B from the side, below the keel", (x >= 0.75 * B) & (x < 1.5 * B)
+                & (y <= -T)),
+               ("farther", x >= 1.5 * B))
+    out = [f"Dynamic pressure map (cells of {field['cell']:g} m, {x.size} cells): run minus "
+           f"reference (times the sign of x, the left side folded onto the right), mean over each region, in units of the largest in-phase reference value "
+           f"on the map ({scale:.4f} m).", "",
+           "| region | cells | in phase with x | in phase with x' |", "|---|---|---|---|"]
+    for lab, sel in regions:
+        if sel.any():
+            di = (sgn * (field["sph"][0] - field["pot"][0]))[sel].mean() / scale
+            dq = (sgn * (field["sph"][1] - field["pot"][1]))[sel].mean() / scale
+            out.append(f"| {lab} | {sel.sum()} | {di:+.3f} | {dq:+.3f} |")
+    return out
+
+
+def _on_grid(v, x, y, x0, y0, c, nx, ny):
+    out = np.full((ny, nx), np.nan)
+    out[np.floor((y - y0) / c).astype(int), np.floor((x - x0) / c).astype(int)] = v
+    return out
+
+
+def write_map(field, prefix, title):
+    rows = ["x,y,sph_in_phase,sph_quadrature,potential_in_phase,potential_quadrature"]
+    for i in range(field["x"].size):
+        rows.append(f"{field['x'][i]:.4f},{field['y'][i]:.4f},{field['sph'][0][i]:.5f},"
+                    f"{field['sph'][1][i]:.5f},{field['pot'][0][i]:.5f},{field['pot'][1][i]:.5f}")
+    Path(prefix + "_map.csv").write_text("\n".join(rows) + "\n")
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    x, y, c = field["x"], field["y"], field["cell"]
+    x0, x1, y0 = field["extent"]
+    nx, ny = int(round((x1 - x0) / c)), int(round(-y0 / c))
+    grid = lambda v: _on_grid(v, x, y, x0, y0, c, nx, ny)  # noqa: E731
+    fig, ax = plt.subplots(3, 1, figsize=(9, 1.2 + 2.6 * (-y0) / (x1 - x0) * 3 * 3), sharex=True)
+    scale = np.abs(field["pot"][0]).max()
+    panels = ((field["pot"][0], "reference, in phase with x", 1.0),
+              (field["sph"][0] - field["pot"][0], "run - reference, in phase with x", 0.2),
+              (field["sph"][1] - field["pot"][1], "run - reference, in phase with x'", 0.2))
+    for a, (val, lab, f) in zip(ax, panels):
+        im = a.imshow(grid(val), origin="lower", extent=(x0, x1, y0, 0.0), cmap="RdBu_r",
+                      vmin=-f * scale, vmax=f * scale, interpolation="nearest")
+        fig.colorbar(im, ax=a, shrink=0.9)
+        a.set_title(lab + ", p / (rho A omega^2) [m]"
+                    + ("" if f == 1 else f" (colour range {f:g} of the top panel's)"), fontsize=9)
+        a.set_ylabel("y [m]")
+    ax[-1].set_xlabel("x from the body's centre [m]")
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(prefix + "_map.png", dpi=110)
+
+
+def res_dx(r, path):
+    res = open_result(path)
+    try:
+        return res.case.solver.dx
+    finally:
+        res.close()
+
+
+def write(path, prefix, note=None, deep=False, cell_map=False):
+    r, ref, wall, surf, wave, per_period, field, hull = analyse(path, deep, cell_map)
     rows = ["where,x,y,n_x,sph_in_phase,sph_quadrature,potential_in_phase,potential_quadrature"]
     for i in range(len(wall["n_x"])):
         rows.append(f"wall,{wall['s'][i, 0]:.4f},{wall['s'][i, 1]:.4f},{wall['n_x'][i]:.3f},"
@@ -141,18 +333,31 @@ def write(path, prefix, note=None):
     ratio_s = np.median(wall["sph"][0][side] / wall["pot"][0][side])
     ratio_c = np.median(wall["sph"][1][side] / wall["pot"][1][side])
     md = [f"# Near field of `{path}`", "",
-          f"Made by `python scripts/sway_near_field.py {Path(path).name} --out {Path(prefix).name}`. "
+          f"Made by `python scripts/sway_near_field.py {Path(path).name} --out {Path(prefix).name}"
+          f"{' --deep' if deep else ''}{' --map' if cell_map else ''}`. "
           f"omega' = {r['omega_prime']:.3f}, A = {r['amplitude']:.4g} m, window "
           f"{r['window'][0]:.2f}-{r['window'][1]:.2f} s, {per_period:.0f} snapshots per period.", "",
+          f"Reference: {ref['label']}.", "",
           "| quantity | run | potential flow |", "|---|---|---|",
-          f"| a' from the force (postprocess) | {r['a_prime']:.3f} | {ref['a22_prime']:.3f} |",
+          f"| a' from the force (postprocess) | {r['a_prime']:.3f} | {ref['a']:.3f} |",
           f"| a' from the outer wall particles' pressure | {wall['a_wall']:.3f} | "
           f"{wall['a_pot_wall']:.3f} (same points) |",
-          f"| b' from the force (postprocess) | {r['b_prime']:.3f} | {ref['b22_prime']:.3f} |",
+          f"| b' from the force (postprocess) | {r['b_prime']:.3f} | {ref['b']:.3f} |",
           f"| side pressure, in phase with x, run / potential (median) | {ratio_s:.2f} | 1 |",
           f"| side pressure, in phase with x', run / potential (median) | {ratio_c:.2f} | 1 |",
           f"| radiated wave, 0.5-1 L from the body, per unit A | {wave['sph']:.3f} | "
           f"{wave['pot']:.3f} |", ""] + ([note, ""] if note else [])
+    if hull is not None:
+        md += hull_summary(hull, r["draft"], res_dx(r, path)) + [""]
+        rows = ["y,a_run,a_potential,b_run,b_potential"]
+        for k in range(hull["y"].size):
+            rows.append(f"{hull['y'][k]:.5f},{hull['sph'][0][k]:.6f},{hull['pot'][0][k]:.6f},"
+                        f"{hull['sph'][1][k]:.6f},{hull['pot'][1][k]:.6f}")
+        Path(prefix + "_hull.csv").write_text("\n".join(rows) + "\n")
+    if field is not None:
+        md += map_summary(field, r) + [""]
+        write_map(field, prefix, f"{Path(path).name}: dynamic pressure near the body, against "
+                                 f"the {ref['label']}")
     Path(prefix + ".md").write_text("\n".join(md))
     import matplotlib
     matplotlib.use("Agg")
@@ -178,7 +383,7 @@ def write(path, prefix, note=None):
     ax[1].set_title("free surface")
     ax[1].legend(fontsize=7)
     fig.suptitle(f"{Path(path).name}: omega' = {r['omega_prime']:.2f}, a' {r['a_prime']:.3f} "
-                 f"(potential {ref['a22_prime']:.3f})")
+                 f"(potential {ref['a']:.3f})")
     fig.tight_layout()
     fig.savefig(prefix + ".png", dpi=120)
     print("\n".join(md))
@@ -190,9 +395,13 @@ def main():
     ap.add_argument("--out", default=None, help="output prefix (default: RESULT without .nc "
                     "plus _near_field)")
     ap.add_argument("--note", default=None, help="a line for the summary (how the run was made)")
+    ap.add_argument("--deep", action="store_true", help="hold a rectangle to the deep-water "
+                    "potential flow instead of the one at the tank's depth")
+    ap.add_argument("--map", action="store_true", help="also map the dynamic pressure's error "
+                    "over the water near the body (PREFIX_map.png, PREFIX_map.csv)")
     a = ap.parse_args()
     prefix = a.out or str(Path(a.result).with_suffix("")) + "_near_field"
-    write(a.result, prefix, a.note)
+    write(a.result, prefix, a.note, a.deep, a.map)
 
 
 if __name__ == "__main__":

@@ -367,6 +367,10 @@ class Output(_Model):
     checkpoint_interval: Pos | None = _f(
         None, "s", "simulated time between checkpoints (default: the snapshot interval)")
     precision: Literal["float32", "float64"] = _f("float32", "", "precision of snapshot fields")
+    wall_loads: bool = _f(
+        False, "", "also write with every snapshot each boundary particle's x and y force from "
+        "the fluid (dynamic pressure plus viscous part, as in the recorded loads) and the time "
+        "that force belongs to: hull load distributions (needs probes.boundary_forces)")
     flush_seconds: Pos = _f(5.0, "s (wall)", "time-series rows are flushed to disk at least this often")
 
 
@@ -933,6 +937,9 @@ def check_geometry(case: Case, *, source: str = "<case>", lines: dict | None = N
         if d.x0 is None and d.length is None and wm is None:
             fail(("damping",), "give damping.x0 or damping.length (the default, one wave length, "
                  "needs a wavemaker)")
+    if case.output.wall_loads and not case.probes.boundary_forces:
+        fail(("output", "wall_loads"), "output.wall_loads needs probes.boundary_forces: true "
+             "(the loads it writes are the recorded ones)")
     snaps = so.end_time / case.output.snapshot_interval
     if not snaps <= MAX_SNAPSHOTS:
         fail(("output", "snapshot_interval"), f"snapshot_interval={case.output.snapshot_interval} s "

@@ -37,10 +37,8 @@ def _evanescent(K: float, depth: float, n: int) -> np.ndarray:
     return out
 
 
-def rectangle_sway(beam: float, draft: float, depth: float, omega: float, g: float = 9.81,
-                   rho: float = 1.0, modes: int = 400) -> dict:
-    """a22, b22 (per unit length, density rho) of a rectangle B x T swaying in depth h > T,
-    with the primed values of Vugts (1968) and b22 also from the radiated waves' energy flux."""
+def _solve(beam: float, draft: float, depth: float, omega: float, g: float, modes: int):
+    """The outer amplitudes and their modes (module docstring), per unit sway velocity."""
     if not (beam > 0 and draft > 0 and depth > draft and omega > 0 and modes >= 2):
         raise ValueError("need beam, draft, omega > 0, depth > draft and at least 2 modes")
     half, h = 0.5 * beam, depth
@@ -63,13 +61,57 @@ def rectangle_sway(beam: float, draft: float, depth: float, omega: float, g: flo
     dx_gap[1:] = lam[1:] / np.tanh(lam[1:] * half)
     system = -np.diag(kap * norm) - (cross * (dx_gap / gap_norm)) @ cross.T
     amp = np.linalg.solve(system, side)
+    gap = (amp @ cross) / gap_norm  # the gap modes' amplitudes, each 1 at x = B / 2
+    return {"k": k, "kap": kap, "lam": lam, "norm": norm, "side": side, "amp": amp, "gap": gap}
+
+
+def rectangle_sway(beam: float, draft: float, depth: float, omega: float, g: float = 9.81,
+                   rho: float = 1.0, modes: int = 400) -> dict:
+    """a22, b22 (per unit length, density rho) of a rectangle B x T swaying in depth h > T,
+    with the primed values of Vugts (1968) and b22 also from the radiated waves' energy flux."""
+    s = _solve(beam, draft, depth, omega, g, modes)
+    amp, side, norm, k = s["amp"], s["side"], s["norm"], s["k"]
     integral = np.sum(amp * side)  # int of the potential over one side, per unit velocity
     a22 = -2.0 * rho * integral.real
     b22 = -2.0 * rho * omega * integral.imag
     b_energy = 2.0 * rho * omega * k * abs(amp[0]) ** 2 * norm[0].real
     area = beam * draft
-    s = math.sqrt(beam / (2 * g))
-    return {"omega": omega, "omega_prime": omega * s, "depth": depth, "kh": k * h,
+    sc = math.sqrt(beam / (2 * g))
+    return {"omega": omega, "omega_prime": omega * sc, "depth": depth, "kh": k * depth,
             "a22": a22, "b22": b22, "a22_prime": a22 / (rho * area),
-            "b22_prime": b22 / (rho * area) * s, "b22_prime_energy": b_energy / (rho * area) * s,
+            "b22_prime": b22 / (rho * area) * sc, "b22_prime_energy": b_energy / (rho * area) * sc,
             "modes": modes}
+
+
+def rectangle_sway_field(beam: float, draft: float, depth: float, omega: float, x, y,
+                         g: float = 9.81, modes: int = 400) -> np.ndarray:
+    """phi per unit sway velocity at fluid points (x, y) in body-centred axes (y up from the
+    still level, -depth <= y <= 0; beside the body |x| >= B / 2, or in the gap under it), in
+    the convention of potential.field_potential: with the body at A sin(omega t),
+    p = rho A omega^2 (Re phi sin omega t - Im phi cos omega t), so a22 = -rho int Re phi n_x ds.
+    What scripts/sway_near_field.py sets beside a run in a tank of this depth."""
+    s = _solve(beam, draft, depth, omega, g, modes)
+    half, h = 0.5 * beam, depth
+    x = np.atleast_1d(np.asarray(x, float))
+    y = np.broadcast_to(np.asarray(y, float), x.shape)
+    z = y + h  # height above the bed
+    ax = np.abs(x)
+    sign = np.sign(x)
+    out = np.empty(x.shape, complex)
+    outer = ax >= half
+    if outer.any():
+        kap = s["kap"][None, :]
+        modes_x = np.exp(-kap * (ax[outer, None] - half))
+        out[outer] = sign[outer] * np.sum(s["amp"][None, :] * np.cos(kap * z[outer, None])
+                                          * modes_x, axis=1)
+    inner = ~outer
+    if inner.any():
+        if np.any(z[inner] > h - draft + 1e-9 * h):
+            raise ValueError("points with |x| < B / 2 must lie under the body")
+        lam = s["lam"][None, 1:]
+        xi = x[inner, None]
+        ratio = ((np.exp(lam * (xi - half)) - np.exp(-lam * (xi + half)))
+                 / (1.0 - np.exp(-2.0 * lam * half)))  # sinh(lam x) / sinh(lam B / 2)
+        out[inner] = (s["gap"][0] * x[inner] / half
+                      + np.sum(s["gap"][None, 1:] * ratio * np.cos(lam * z[inner, None]), axis=1))
+    return out

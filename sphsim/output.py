@@ -36,6 +36,15 @@ SNAPSHOT_FIELDS = {
     "rho": ("kg m-3", "density"),
 }
 
+WALL_LOAD_FIELDS = {
+    "wall_force_x": ("N m-1", "x force per unit length of the fluid on each boundary particle, "
+                              "dynamic pressure plus viscous part (terms/boundary_force.py); 0 on "
+                              "fluid particles"),
+    "wall_force_y": ("N m-1", "y force per unit length of the fluid on each boundary particle, "
+                              "dynamic pressure plus viscous part; 0 on fluid particles"),
+}
+"""Written with each snapshot when output.wall_loads is set, with the frame's `force_time`."""
+
 SERIES_BASE = {
     "time": ("s", "simulated time"),
     "step": ("1", "step number"),
@@ -60,6 +69,7 @@ class ResultWriter:
         self.case = case
         self.series_fields = {**SERIES_BASE, **series_fields}
         self.dtype = "f4" if case.output.precision == "float32" else "f8"
+        self.wall_loads = bool(case.output.wall_loads)
         self.flush_seconds = case.output.flush_seconds
         self.rows: list[dict] = []
         self.last_flush = time.monotonic()
@@ -141,6 +151,14 @@ class ResultWriter:
                 var = ds.createVariable(name, self.dtype, ("time", "particle"),
                                         chunksizes=(1, parts.n))
                 var.units, var.long_name = units, long
+            if self.wall_loads:
+                for name, (units, long) in WALL_LOAD_FIELDS.items():
+                    var = ds.createVariable(name, self.dtype, ("time", "particle"),
+                                            chunksizes=(1, parts.n))
+                    var.units, var.long_name = units, long
+                ft = ds.createVariable("force_time", "f8", ("time",))
+                ft.units = "s"
+                ft.long_name = "time the frame's wall forces belong to (ISPH: the start of the step)"
             g = ds.createGroup("series")
             g.createDimension("row", None)
             for name, (units, long) in self.series_fields.items():
@@ -148,12 +166,18 @@ class ResultWriter:
                 var.units, var.long_name = units, long
         os.replace(tmp, self.path)
 
-    def write_snapshot(self, t: float, parts) -> None:
+    def write_snapshot(self, t: float, parts, loads: dict | None = None) -> None:
+        """One frame; `loads` (wall_force_x, wall_force_y per particle in the arrays' order,
+        and force_time) where output.wall_loads is set and the file holds those variables."""
         order = parts.by_id()
         with self._open("a") as ds:
             k = self.frame
             for name in SNAPSHOT_FIELDS:
                 ds[name][k, :] = getattr(parts, name)[order]
+            if loads is not None and "wall_force_x" in ds.variables:
+                for name in WALL_LOAD_FIELDS:
+                    ds[name][k, :] = loads[name][order]
+                ds["force_time"][k] = loads["force_time"]
             ds["kind"][k, :] = parts.kind[order]
             ds["time"][k] = t
             ds.sync()

@@ -19,7 +19,7 @@ from .errors import CaseError
 from .health import Diagnosis, HealthCheck
 from .motion import Motions
 from .output import ResultWriter, checkpoint_path, read_checkpoint, write_checkpoint
-from .particles import Particles
+from .particles import BOUNDARY, Particles
 from .probes import Observers
 from .scene import build_scene
 from .settle import settle
@@ -148,19 +148,32 @@ class Simulation:
         elif force and self.last["series"] != t:
             self._row(dt)
         if t >= self.next["snapshot"] - eps:
-            w.write_snapshot(t, st.particles)
+            w.write_snapshot(t, st.particles, self._loads())
             self.last["snapshot"] = t
             I = o.snapshot_interval
             self.next["snapshot"] = (math.floor(t / I + eps) + 1) * I
             self.sched["frames"] = w.frame
         elif force and self.last["snapshot"] != t:
-            w.write_snapshot(t, st.particles)
+            w.write_snapshot(t, st.particles, self._loads())
             self.last["snapshot"] = t
         if force or t >= self.next["checkpoint"] - eps:
             if t >= self.next["checkpoint"] - eps:
                 I = self.case.checkpoint_interval
                 self.next["checkpoint"] = (math.floor(t / I + eps) + 1) * I
             self.checkpoint()
+
+    def _loads(self):
+        """Each boundary particle's recorded load for the snapshot (output.wall_loads)."""
+        if not self.case.output.wall_loads:
+            return None
+        s = self.solver
+        f = s.boundary_force
+        kind = self.state.particles.kind
+        on = kind == BOUNDARY
+        fx = np.where(on, f["dx"] + f["vx"], 0.0) if f["dx"].size == kind.size else np.zeros(kind.size)
+        fy = np.where(on, f["dy"] + f["vy"], 0.0) if f["dy"].size == kind.size else np.zeros(kind.size)
+        return {"wall_force_x": fx, "wall_force_y": fy,
+                "force_time": float(getattr(s, "force_time", self.state.t))}
 
     def _row(self, dt):
         row = self.observers.measure(self.state, dt, self.solver)
@@ -246,7 +259,7 @@ class Simulation:
             status, diag = "failed", e.diagnosis
         wall = time.perf_counter() - self.t_start
         if status == "failed":
-            self.writer.write_snapshot(st.t, parts)
+            self.writer.write_snapshot(st.t, parts, self._loads())
             self.writer.add_row({**self.observers.measure(st, st.dt, self.solver),
                                  "wall_time": self.wall0 + wall})
             self.writer.set_status("failed: " + diag.what)

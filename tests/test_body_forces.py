@@ -192,7 +192,9 @@ def test_near_field_script_reads_the_run_as_potential_flow_does(tmp_path):
     """scripts/sway_near_field.py on a coarse ISPH sway run (dx = 0.04 m, two cycles, ten
     snapshots a period): its wall-pressure a' and the postprocess a' are two measures of one
     force, and its fits carry potential flow's signs (a sign or phase slip would make the
-    ratios negative). Measured with the case's wall_factor 0 (session 24): wall a' -0.024
+    ratios negative); the reference is the one at the tank's depth, and the pressure map's
+    in-phase part has the reference's pattern; the hull loads written with output.wall_loads add
+    up to the recorded force. Measured with the case's wall_factor 0 (session 24): wall a' -0.024
     against the force's 0.059 (potential 0.145); side pressure in phase with the velocity 0.77
     of potential flow's; radiated wave 0.96 A against 1.31 A (with the factor 1: 0.018, 0.083,
     0.69, 0.98 A)."""
@@ -205,21 +207,32 @@ def test_near_field_script_reads_the_run_as_potential_flow_does(tmp_path):
                                                      "solver.end_time=4.6",
                                                      "sway.amplitude=0.02",
                                                      "output.snapshot_interval=0.09",
+                                                     "output.wall_loads=true",
                                                      "solver.scheme=isph"])
     assert Simulation(case).run().status == "finished"
     postprocess(out, tmp_path / "post")
     spec = importlib.util.spec_from_file_location("near", ROOT / "scripts" / "sway_near_field.py")
     near = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(near)
-    r, ref, wall, surf, wave, per_period = near.analyse(out)
+    r, ref, wall, surf, wave, per_period, field, hull = near.analyse(out, cell_map=True)
+    # the hull's loads, fitted particle by particle from the snapshots, add up to the force the
+    # time series gives (two samplings of one force: snapshots against every step)
+    assert hull["total"][0] == pytest.approx(r["a_prime"], abs=0.02)
+    assert hull["total"][1] == pytest.approx(r["b_prime"], abs=0.03)
     assert per_period >= 8
+    assert ref["a"] == pytest.approx(r["a_prime_finite_depth"], rel=1e-9)
+    # the map's in-phase pressure follows the reference's pattern (odd in x, largest beside
+    # the body): correlation over the cells
+    assert np.corrcoef(field["sph"][0], field["pot"][0])[0, 1] > 0.8
     assert wall["a_wall"] == pytest.approx(r["a_prime"], abs=0.1)
     side = np.abs(wall["n_x"]) > 0.5
     ratio = np.median(wall["sph"][1][side] / wall["pot"][1][side])
     assert 0.5 < ratio < 1.3
     assert 0.5 * wave["pot"] < wave["sph"] < 1.3 * wave["pot"]
-    near.write(out, str(tmp_path / "nf"))
+    near.write(out, str(tmp_path / "nf"), cell_map=True)
     assert (tmp_path / "nf.png").stat().st_size > 0 and "a' from" in (tmp_path / "nf.md").read_text()
+    assert (tmp_path / "nf_map.png").stat().st_size > 0
+    assert "under the keel" in (tmp_path / "nf.md").read_text()
 
 
 @pytest.mark.parametrize("scheme", ["wcsph", "isph"])

@@ -87,3 +87,43 @@ def test_intermediate_depth_matches_an_independent_rankine_panel_solution(depth,
     assert b == pytest.approx(e["b22"], rel=0.01)
     deep = fd.rectangle_sway(B, T, 3 * 2 * math.pi * G / w**2, w, rho=1000.0)
     assert abs(e["a22"] / deep["a22"] - 1) > 0.05  # the check is where the depth matters
+
+
+@pytest.mark.parametrize("depth", [0.3, 0.63])
+def test_field_integrates_to_the_coefficients_and_is_continuous_under_the_body(depth):
+    """The potential the near-field comparison uses (rectangle_sway_field) gives back a22' and
+    b22' by -int Re phi n_x ds over the two sides (midpoint rule, 4000 points a side), is odd
+    in x, and the gap's expansion meets the outer one at x = B / 2 under the keel (within 1% of
+    the side's largest |phi|, the slow convergence being the corner's)."""
+    w = _omega(1.0)
+    ref = fd.rectangle_sway(B, T, depth, w)
+    n = 4000
+    ys = -(np.arange(n) + 0.5) / n * T
+    right = fd.rectangle_sway_field(B, T, depth, w, np.full(n, 0.5 * B), ys)
+    left = fd.rectangle_sway_field(B, T, depth, w, np.full(n, -0.5 * B), ys)
+    np.testing.assert_allclose(left, -right, atol=1e-12)
+    a = -(right.real.sum() - left.real.sum()) * (T / n) / (B * T)
+    b = -w * (right.imag.sum() - left.imag.sum()) * (T / n) / (B * T) * math.sqrt(B / (2 * G))
+    assert a == pytest.approx(ref["a22_prime"], rel=1e-4)
+    assert b == pytest.approx(ref["b22_prime"], rel=1e-4)
+    zs = np.linspace(-depth + 0.02, -T - 0.02, 7)
+    out = fd.rectangle_sway_field(B, T, depth, w, np.full(7, 0.5 * B), zs)
+    gap = fd.rectangle_sway_field(B, T, depth, w, np.full(7, 0.5 * B - 1e-9), zs)
+    assert np.abs(out - gap).max() < 0.01 * np.abs(right).max()
+    with pytest.raises(ValueError):
+        fd.rectangle_sway_field(B, T, depth, w, np.array([0.0]), np.array([-0.1]))
+
+
+def test_field_in_deep_water_matches_the_panel_method_field():
+    """Three wave lengths deep, the eigenfunction potential at points on the side, under the
+    keel and on the free surface out to 2.5 B agrees with the Frank panels' field_potential
+    within 1% of the side's largest |phi|."""
+    w = _omega(1.0)
+    L = 2 * math.pi * G / w**2
+    f = pt.solve(pt.section("rectangle", B, T), w)
+    x = np.array([0.201, 0.201, 0.201, 0.1, -0.05, 0.3, 0.6, 1.0, -0.6])
+    y = np.array([-0.02, -0.1, -0.19, -0.201, -0.201, 0.0, 0.0, 0.0, -0.3])
+    e = fd.rectangle_sway_field(B, T, 3 * L, w, x, y)
+    p = pt.field_potential(f, x, y)
+    scale = np.abs(pt.field_potential(f, np.full(20, 0.201), -np.linspace(0.005, 0.195, 20))).max()
+    assert np.abs(e - p).max() < 0.01 * scale

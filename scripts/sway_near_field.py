@@ -24,10 +24,13 @@ way in each cell and set beside the potential flow at the cell's centre: PREFIX_
 PREFIX_map.csv, and a table of the mean errors by region in units of the largest in-phase
 reference value on the map: where in the water the run's added-mass pressure departs.
 
-A run made with `--set output.wall_loads=true` also gets its force taken apart along the hull:
-each body particle's recorded load, fitted at the times it belongs to and summed by height,
-beside potential flow's side pressure over the same heights (PREFIX_hull.csv and a table).
-Rectangles only."""
+A run made with `--set probes.load_bands=true` (the body's load in bands of dx by height, every
+row) or `--set output.wall_loads=true` (each body particle's load with every snapshot) also
+gets its force taken apart along the hull, the bands' or particles' loads fitted at the times
+they belong to, beside potential flow's side pressure over the same heights (PREFIX_hull.csv
+and a table). The bands are the better measure: a fit of 16 snapshots a period reads a' up to
+0.008 off the fit of every step (the step-to-step jitter of the force, aliased). Rectangles
+only."""
 
 from __future__ import annotations
 
@@ -72,7 +75,7 @@ def reference_field(r, depth, deep, g):
     return out
 
 
-def analyse(path, deep=False, cell_map=False):
+def analyse(path, deep=False, cell_map=False, map_reach=None):
     res = open_result(path)
     sway = sway_analysis(res)
     if not sway:
@@ -157,29 +160,47 @@ def analyse(path, deep=False, cell_map=False):
     wave = {"sph": float(np.hypot(es[far], ec[far]).mean() / A) if far.any() else float("nan"),
             "pot": ref["wave"]}
     hull = None
-    if "wall_force_x" in res.snapshots and body.shape != "circle":
+    bands = sorted((c for c in res.series.data_vars if c.startswith(f"load_x_{body.name}_band_")),
+                   key=lambda c: int(c.rsplit("_", 1)[1]))
+    if bands and body.shape != "circle":
+        ser = res.series
+        ft = ser["force_time"].values if "force_time" in ser else ser["time"].values
+        rows = (ft >= w0) & (ft <= w1)
+        FX = np.stack([ser[c].values[rows] for c in bands], axis=1)
+        hull = hull_loads(ft[rows], FX, None, beam, draft, dx, A, w, rho, area, ref["phi"], True)
+        hull["source"] = f"probes.load_bands, {rows.sum()} rows"
+    elif "wall_force_x" in res.snapshots and body.shape != "circle":
         ft = res.snapshots["force_time"].values[fr].astype(float)
         FX = res.snapshots["wall_force_x"].values[fr][:, ib].astype(float)
-        hull = hull_loads(ft, FX, by, bx, beam, draft, dx, A, w, rho, area, ref["phi"])
+        hull = hull_loads(ft, FX, by, beam, draft, dx, A, w, rho, area, ref["phi"])
+        hull["source"] = f"output.wall_loads, {len(fr)} snapshots"
     field = None
     if cell_map:
         field = pressure_map(X, Y, P, tt, iw, xc, level, depth, beam, draft, A, w, rho, g, dx,
-                             ref["phi"])
+                             ref["phi"], map_reach)
     return r, ref, wall, surf, wave, per_period, field, hull
 
 
-def hull_loads(ft, FX, by, bx, beam, draft, dx, A, w, rho, area, phi):
-    """The body particles' recorded x loads (output.wall_loads) fitted per particle at the
-    times they belong to, summed in bands of dx by the particle's height: where on the hull
-    the force's added-mass (in phase with x) and damping parts come from, in a' and b' units,
-    beside potential flow's -2 Re phi (B / 2, y) dy / A0 (and -2 omega Im phi ...) for the
-    band (both sides; the keel's bands carry no x load in potential flow). Rectangles only."""
+def hull_loads(ft, FX, by, beam, draft, dx, A, w, rho, area, phi, banded=False):
+    """Where on the hull the force's added-mass (in phase with x) and damping parts come
+    from, in a' and b' units, in bands of dx by height, beside potential flow's
+    -2 Re phi (B / 2, y) dy / A0 (and -2 omega Im phi ...) over each band (both sides; the keel
+    carries no x load in potential flow). FX: the body particles' loads at the times ft they
+    belong to (output.wall_loads snapshots, by their heights `by`), fitted per particle and
+    summed by band; or with `banded`, the recorded bands themselves (probes.load_bands, every
+    row, band 0 at the top), fitted each. Rectangles only."""
     fs, fc = fit(ft, w, FX)
     edges = np.arange(0.0, -draft - 1e-9, -dx)[::-1]  # the body's particles lie inside it
-    band = np.digitize(by, edges) - 1
     nb = edges.size - 1
-    sa = np.bincount(band.clip(0, nb - 1), fs, nb) / (rho * A * w * w * area)
-    sb = -np.bincount(band.clip(0, nb - 1), fc, nb) / (rho * A * w * area) * math.sqrt(beam / 19.62)
+    if banded:
+        fs, fc = fs[::-1][-nb:], fc[::-1][-nb:]
+        if fs.size < nb:
+            fs, fc = np.r_[np.zeros(nb - fs.size), fs], np.r_[np.zeros(nb - fc.size), fc]
+    else:
+        band = (np.digitize(by, edges) - 1).clip(0, nb - 1)
+        fs, fc = np.bincount(band, fs, nb), np.bincount(band, fc, nb)
+    sa = fs / (rho * A * w * w * area)
+    sb = -fc / (rho * A * w * area) * math.sqrt(beam / 19.62)
     mid = 0.5 * (edges[1:] + edges[:-1])
     n = 20  # points a band for the reference's integral
     ra = np.zeros(nb)
@@ -201,8 +222,8 @@ def hull_summary(hull, draft, dx):
              ("2 dx to T / 2", (y <= -2 * dx) & (y > -0.5 * draft)),
              ("T / 2 to T - 2 dx", (y <= -0.5 * draft) & (y > -draft + 2 * dx)),
              ("last 2 dx above the keel, with the keel's layers", y <= -draft + 2 * dx))
-    out = [f"Hull loads (output.wall_loads; body particles' x loads fitted each, summed by "
-           f"height in bands of dx, both sides): a' and b' by part of the hull, against "
+    out = [f"Hull loads ({hull['source']}; the body's x loads by height in bands of dx, both "
+           f"sides): a' and b' by part of the hull, against "
            f"potential flow's pressure on the side over the same heights. Sum over the hull: "
            f"a' {hull['total'][0]:.4f}, b' {hull['total'][1]:.4f}.", "",
            "| part of the hull | a' run | a' potential | b' run | b' potential |",
@@ -213,13 +234,15 @@ def hull_summary(hull, draft, dx):
     return out
 
 
-def pressure_map(X, Y, P, tt, iw, xc, level, depth, beam, draft, A, w, rho, g, dx, phi):
+def pressure_map(X, Y, P, tt, iw, xc, level, depth, beam, draft, A, w, rho, g, dx, phi,
+                 reach=None):
     """The fluid's dynamic pressure in cells of 2 dx near the body, fitted per cell to its
     first harmonic, beside the reference's; cells the body's walls or the surface leave empty
     in any frame are left out. Parts in units of rho A omega^2 (metres), as on the walls."""
     c = 2 * dx
-    x0, x1 = -2.5 * beam, 2.5 * beam
-    y0 = max(-depth, -2.5 * beam)
+    reach = reach or 2.5 * beam
+    x0, x1 = -reach, reach
+    y0 = max(-depth, -reach)
     nx, ny = int(round((x1 - x0) / c)), int(round(-y0 / c))
     n = nx * ny
     sums = np.zeros((len(tt), n))
@@ -318,8 +341,8 @@ def res_dx(r, path):
         res.close()
 
 
-def write(path, prefix, note=None, deep=False, cell_map=False):
-    r, ref, wall, surf, wave, per_period, field, hull = analyse(path, deep, cell_map)
+def write(path, prefix, note=None, deep=False, cell_map=False, map_reach=None):
+    r, ref, wall, surf, wave, per_period, field, hull = analyse(path, deep, cell_map, map_reach)
     rows = ["where,x,y,n_x,sph_in_phase,sph_quadrature,potential_in_phase,potential_quadrature"]
     for i in range(len(wall["n_x"])):
         rows.append(f"wall,{wall['s'][i, 0]:.4f},{wall['s'][i, 1]:.4f},{wall['n_x'][i]:.3f},"
@@ -334,7 +357,8 @@ def write(path, prefix, note=None, deep=False, cell_map=False):
     ratio_c = np.median(wall["sph"][1][side] / wall["pot"][1][side])
     md = [f"# Near field of `{path}`", "",
           f"Made by `python scripts/sway_near_field.py {Path(path).name} --out {Path(prefix).name}"
-          f"{' --deep' if deep else ''}{' --map' if cell_map else ''}`. "
+          f"{' --deep' if deep else ''}{' --map' if cell_map else ''}"
+          f"{f' --map-reach {map_reach:g}' if map_reach else ''}`. "
           f"omega' = {r['omega_prime']:.3f}, A = {r['amplitude']:.4g} m, window "
           f"{r['window'][0]:.2f}-{r['window'][1]:.2f} s, {per_period:.0f} snapshots per period.", "",
           f"Reference: {ref['label']}.", "",
@@ -399,9 +423,11 @@ def main():
                     "potential flow instead of the one at the tank's depth")
     ap.add_argument("--map", action="store_true", help="also map the dynamic pressure's error "
                     "over the water near the body (PREFIX_map.png, PREFIX_map.csv)")
+    ap.add_argument("--map-reach", type=float, default=None, help="half-width and depth of "
+                    "the map [m] (default 2.5 B); implies --map")
     a = ap.parse_args()
     prefix = a.out or str(Path(a.result).with_suffix("")) + "_near_field"
-    write(a.result, prefix, a.note, a.deep, a.map)
+    write(a.result, prefix, a.note, a.deep, a.map or a.map_reach is not None, a.map_reach)
 
 
 if __name__ == "__main__":

@@ -358,6 +358,10 @@ class Probes(_Model):
     surge_front: bool = _f(False, "", "record the x of the foremost fluid particle (dam-break front)")
     boundary_forces: bool = _f(
         False, "", "record the force per unit length of the fluid on each boundary tag")
+    load_bands: bool = _f(
+        False, "", "also record each moving body's x and y load (dynamic pressure plus viscous "
+        "part) in horizontal bands of dx by height below the still level, every row: the load's "
+        "distribution over the hull (needs boundary_forces)")
 
 
 class Output(_Model):
@@ -937,6 +941,9 @@ def check_geometry(case: Case, *, source: str = "<case>", lines: dict | None = N
         if d.x0 is None and d.length is None and wm is None:
             fail(("damping",), "give damping.x0 or damping.length (the default, one wave length, "
                  "needs a wavemaker)")
+    if case.probes.load_bands and not case.probes.boundary_forces:
+        fail(("probes", "load_bands"), "probes.load_bands needs probes.boundary_forces: true "
+             "(the bands split the recorded loads)")
     if case.output.wall_loads and not case.probes.boundary_forces:
         fail(("output", "wall_loads"), "output.wall_loads needs probes.boundary_forces: true "
              "(the loads it writes are the recorded ones)")

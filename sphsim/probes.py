@@ -6,6 +6,8 @@ does not ask for is not built and costs nothing.
 
 from __future__ import annotations
 
+import math
+
 import numba as nb
 import numpy as np
 
@@ -75,6 +77,8 @@ class Observers:
         self.tags: list[str] = []
         self.moving: dict[str, object] = {}
         self.bodies: dict[str, object] = {}
+        self.band_info: dict[str, tuple[int, float]] = {}
+        self.level, self.dx = case.still_level, case.solver.dx
         if case.probes.boundary_forces:
             from .scene import build_tag_names
             names = build_tag_names(case)
@@ -100,6 +104,8 @@ class Observers:
                             "N", f"moment per unit length of the fluid on '{t}' about its reference "
                                  f"point (at rest ({c[0]:g}, {c[1]:g}) m, moving with it), "
                                  f"counter-clockwise positive, {what} part")
+                if t in self.moving and case.probes.load_bands:
+                    self._bands(case, t)
                 if t in self.moving:
                     for ax in "xy":
                         self.fields[f"force_dynamic_{ax}_{t}"] = (
@@ -112,6 +118,20 @@ class Observers:
                     self.fields[f"power_{t}"] = (
                         "W m-1", f"power per unit length the moving '{t}' gives the fluid, "
                                  "-F . V (its integral is the work that may enter the fluid's energy)")
+
+    def _bands(self, case, t):
+        """Bands of dx by height below the still level over the body's rest extent
+        (probes.load_bands); a particle above the level counts in band 0."""
+        b = next(b for b in case.boundaries if b.name == t)
+        dx, level = case.solver.dx, case.still_level
+        n = max(1, math.ceil((level - b.y[0]) / dx - 1e-9))
+        self.band_info[t] = (n, self.bodies[t].reference(0.0)[1])
+        for k in range(n):
+            for ax in "xy":
+                self.fields[f"load_{ax}_{t}_band_{k}"] = (
+                    "N m-1", f"{ax} load on '{t}' (dynamic pressure plus viscous part) of its "
+                             f"particles from {k * dx:g} to {(k + 1) * dx:g} m below the still "
+                             "level at rest (band 0 also takes those above it)")
 
     def measure(self, state, dt: float, solver=None) -> dict:
         p = state.particles
@@ -167,6 +187,15 @@ class Observers:
                     for part, a, b in (("pressure", "px", "py"), ("viscous", "vx", "vy")):
                         row[f"moment_{part}_{t}"] = float((rx * f[b][sel] - ry * f[a][sel]).sum())
                         mz += row[f"moment_{part}_{t}"]
+                if t in self.band_info:
+                    n, y0 = self.band_info[t]
+                    rest = self.level - (p.y[sel] - (self.bodies[t].reference(state.t)[1] - y0))
+                    k = np.clip(np.floor(rest / self.dx).astype(np.int64), 0, n - 1)
+                    bx = np.bincount(k, f["dx"][sel] + f["vx"][sel], n)
+                    by = np.bincount(k, f["dy"][sel] + f["vy"][sel], n)
+                    for j in range(n):
+                        row[f"load_x_{t}_band_{j}"] = float(bx[j])
+                        row[f"load_y_{t}_band_{j}"] = float(by[j])
                 if t in self.moving:
                     row[f"force_dynamic_x_{t}"] = float(f["dx"][sel].sum())
                     row[f"force_dynamic_y_{t}"] = float(f["dy"][sel].sum())

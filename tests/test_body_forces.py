@@ -193,8 +193,8 @@ def test_near_field_script_reads_the_run_as_potential_flow_does(tmp_path):
     snapshots a period): its wall-pressure a' and the postprocess a' are two measures of one
     force, and its fits carry potential flow's signs (a sign or phase slip would make the
     ratios negative); the reference is the one at the tank's depth, and the pressure map's
-    in-phase part has the reference's pattern; the hull loads written with output.wall_loads add
-    up to the recorded force. Measured with the case's wall_factor 0 (session 24): wall a' -0.024
+    in-phase part has the reference's pattern; the hull loads (probes.load_bands every row,
+    output.wall_loads with every snapshot) add up to the recorded force. Measured with the case's wall_factor 0 (session 24): wall a' -0.024
     against the force's 0.059 (potential 0.145); side pressure in phase with the velocity 0.77
     of potential flow's; radiated wave 0.96 A against 1.31 A (with the factor 1: 0.018, 0.083,
     0.69, 0.98 A)."""
@@ -208,6 +208,7 @@ def test_near_field_script_reads_the_run_as_potential_flow_does(tmp_path):
                                                      "sway.amplitude=0.02",
                                                      "output.snapshot_interval=0.09",
                                                      "output.wall_loads=true",
+                                                     "probes.load_bands=true",
                                                      "solver.scheme=isph"])
     assert Simulation(case).run().status == "finished"
     postprocess(out, tmp_path / "post")
@@ -215,10 +216,25 @@ def test_near_field_script_reads_the_run_as_potential_flow_does(tmp_path):
     near = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(near)
     r, ref, wall, surf, wave, per_period, field, hull = near.analyse(out, cell_map=True)
-    # the hull's loads, fitted particle by particle from the snapshots, add up to the force the
-    # time series gives (two samplings of one force: snapshots against every step)
-    assert hull["total"][0] == pytest.approx(r["a_prime"], abs=0.02)
-    assert hull["total"][1] == pytest.approx(r["b_prime"], abs=0.03)
+    # the hull's bands (probes.load_bands) add up to the recorded force row by row, and their
+    # fits to the force's a' and b'; each snapshot's particle loads (output.wall_loads) add up
+    # to the force of the row with the same force time
+    res = open_result(out)
+    ser, snap = res.series, res.snapshots
+    total = (ser["force_dynamic_x_body"] + ser["force_viscous_x_body"]).values
+    bands = [c for c in ser.data_vars if c.startswith("load_x_body_band_")]
+    assert len(bands) == round(0.2 / 0.04)  # the draft in bands of dx
+    np.testing.assert_allclose(sum(ser[c].values for c in bands), total, atol=1e-9)
+    assert hull["source"].startswith("probes.load_bands")
+    assert hull["total"][0] == pytest.approx(r["a_prime"], abs=0.005)
+    assert hull["total"][1] == pytest.approx(r["b_prime"], abs=0.01)
+    ib = snap["tag"].values == snap.attrs["tags"].split(",").index("body")
+    ft = ser["force_time"].values
+    for k in range(3, snap.sizes["time"]):
+        row = np.argmin(np.abs(ft - float(snap["force_time"][k])))
+        assert abs(ft[row] - float(snap["force_time"][k])) < 1e-9
+        assert float(snap["wall_force_x"][k].values[ib].sum()) == pytest.approx(total[row], abs=1e-3)
+    res.close()
     assert per_period >= 8
     assert ref["a"] == pytest.approx(r["a_prime_finite_depth"], rel=1e-9)
     # the map's in-phase pressure follows the reference's pattern (odd in x, largest beside

@@ -362,9 +362,11 @@ def test_error_in_file_is_not_blamed_on_override(tmp_path):
     assert (e.source, e.path, e.line) == (str(tmp_path / "case.yaml"), "domain.length", L_LENGTH)
 
 
-def test_wall_loads_need_the_recorded_forces(tmp_path):
+def test_wall_loads_and_load_bands_need_the_recorded_forces(tmp_path):
     e = error(tmp_path, BASE, ["output.wall_loads=true"])
     assert e.path == "output.wall_loads" and "probes.boundary_forces" in e.message
+    e = error(tmp_path, BASE, ["probes.load_bands=true"])
+    assert e.path == "probes.load_bands" and "probes.boundary_forces" in e.message
     case = load_case(write(tmp_path, BASE), ["output.wall_loads=true",
                                              "probes.boundary_forces=true"])
     assert case.output.wall_loads

@@ -12,6 +12,10 @@
 # or the tank (it would act as a no-slip drag of alpha h c0 / 8, 800-3200 times water's);
 # the ISPH curves come closer to the potential flow without it (docs/validation/sway_sweep_circle_wf0.md,
 # sessions 23-24); --set physics.viscosity.wall_factor=1 restores the drag.
+# With ISPH at dx <= T / 20 the sway block also sets physics.viscosity.model = laminar
+# (water's nu) unless the case names a model: the artificial term's alpha h c0 / 8 grows with the tank's depth
+# through c0 = 10 sqrt(g H); it lowered the rectangle's a' at omega' 1.0 in the sized 0.63 m
+# by about 0.02, 13% (docs/validation/sway.md, session 31).
 # WCSPH runs with physics.hydrostatic_split (solvers/wcsph.py): without it the
 # hydrostatic background times the uneven spread of the fluid against the body
 # costs the rectangle 13% of b' and the circle half its a' (docs/validation/sway.md).

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The rectangle's sway curve (a22', b22' over omega' = 0.5-1.5, cases/sway_rectangle.yaml as it
 # is: ISPH, the default amplitude at Keulegan-Carpenter 0.08, no artificial viscosity on the
-# walls), each frequency at the dx its resolution study asks for (docs/validation/sway.md,
+# walls, and water's viscosity instead of the artificial term at dx <= T / 20, sphsim/sway.py,
+# session 31), each frequency at the dx its resolution study asks for (docs/validation/sway.md,
 # sessions 23-25): one `sphsim sweep --zip` pairing omega' with dx, two workers of one numba
 # thread each, the longest points first; then scripts/sway_depth.py writes OUT.md / OUT.csv
 # with each point against the reference at its tank's depth, its cycle scatter and wall time.

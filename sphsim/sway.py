@@ -25,8 +25,21 @@ Deep-water radiated waves have length L = 2 pi g / omega^2 and group speed c_g =
   step, two fluid particles at the body's bottom corner where the flow separates (1.6-1.8 kPa,
   8 dx deep), and their Dirichlet p = 0 swung the lift from 785 N to 540, 1345 and 213 N on
   three steps; with the guard the burst is gone (a' -0.022 -> 0.011, b' 1.154 -> 1.122).
+- ISPH at dx <= T / 20 (FINE_DRAFT_CELLS) also takes water's own viscosity
+  (physics.viscosity.model = laminar) unless the case names a model: the artificial
+  viscosity (Monaghan 1992) that WCSPH needs is alpha h c0 / 8,
+  with c0 = 10 sqrt(g H) a number ISPH has no other use for, so its viscosity grew with the
+  tank's depth (2e-4 m^2/s, 200 times water's, at the sized 0.63 m for omega' 1.0) and cost
+  the added mass: at omega' 1.0, dx = T / 40, in 0.63 m of water a' read 0.132 with it
+  (-14% of the reference at the tank's depth; nine runs: mean -9.4%) and 0.153 and 0.169
+  without it (two runs, -0.7% and +9.5%); in 0.3 m 0.115 -> 0.117; b' within a point; at
+  dx = T / 20 (omega' 0.5, 2.5 m of water) b' +10.7% -> +3.2%. Coarser runs keep the
+  artificial term: at T / 5 (dx 0.04) water's viscosity alone left the force in the
+  particles' noise (b' -12.8% over two cycles, against -5.6% with the term)
+  (docs/validation/sway.md, session 31).
 Keys the case gives itself (domain, fluid, boundaries, damping, solver.dx, solver.end_time,
-solver.isph.density_invariant, solver.isph.surface_guard) are kept as given.
+solver.isph.density_invariant, solver.isph.surface_guard, physics.viscosity.model) are kept
+as given.
 """
 
 from __future__ import annotations
@@ -34,6 +47,10 @@ from __future__ import annotations
 import copy
 import math
 from functools import lru_cache
+
+
+FINE_DRAFT_CELLS = 20.0
+"""Draft cells (T / dx) from which an ISPH sway case takes water's viscosity (module docstring)."""
 
 
 def sizing(sw, g: float = 9.81, dx: float | None = None) -> dict:
@@ -139,6 +156,13 @@ def expand_sway(data: dict) -> dict:
         if isinstance(isph, dict):
             isph.setdefault("density_invariant", 1.0)
             isph.setdefault("surface_guard", 3.0)
+        dx = solver.get("dx")
+        fine = isinstance(dx, (int, float)) and dx > 0 and sw.draft / dx >= FINE_DRAFT_CELLS - 1e-9
+        if solver.get("scheme") == "isph" and fine:
+            physics = out.setdefault("physics", {})
+            visc = physics.setdefault("viscosity", {}) if isinstance(physics, dict) else None
+            if isinstance(visc, dict):
+                visc.setdefault("model", "laminar")
     probes = out.setdefault("probes", {})
     if isinstance(probes, dict):
         probes.setdefault("boundary_forces", True)

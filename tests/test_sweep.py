@@ -97,6 +97,15 @@ def test_sway_sizing_follows_the_wave_length():
     assert shallow.fluid[0].y[1] - shallow.boundaries[0].y[0] == pytest.approx(0.2)
     with pytest.raises(CaseError, match="depth"):
         case_from_text(SWAY.replace("omega_prime: 1.0", "omega_prime: 1.0\n  depth: 0.15"))
+    # ISPH at dx <= T / 20 takes water's viscosity unless the case names a model; coarser
+    # runs and WCSPH keep the artificial term
+    assert case.physics.viscosity.model == "artificial"  # the sized dx, T / 10
+    fine = SWAY + "  dx: 0.01\n"
+    assert case_from_text(fine).physics.viscosity.model == "laminar"
+    named = case_from_text(fine + "physics:\n  viscosity: {model: artificial}\n")
+    assert named.physics.viscosity.model == "artificial"
+    wcsph = case_from_text(fine.replace("scheme: isph", "scheme: wcsph"))
+    assert wcsph.physics.viscosity.model == "artificial"
 
 
 def test_check_gives_the_reference_at_the_tank_depth_and_warns_of_early_reflections():

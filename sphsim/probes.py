@@ -123,8 +123,8 @@ class Observers:
         """Bands of dx by height below the still level over the body's rest extent
         (probes.load_bands); a particle above the level counts in band 0."""
         b = next(b for b in case.boundaries if b.name == t)
-        dx, level = case.solver.dx, case.still_level
-        n = max(1, math.ceil((level - b.y[0]) / dx - 1e-9))
+        dx = self.dx
+        n = max(1, math.ceil((self.level - b.y[0]) / dx - 1e-9))
         self.band_info[t] = (n, self.bodies[t].reference(0.0)[1])
         for k in range(n):
             for ax in "xy":

@@ -163,16 +163,15 @@ class Simulation:
             self.checkpoint()
 
     def _loads(self):
-        """Each boundary particle's recorded load for the snapshot (output.wall_loads)."""
+        """Each boundary particle's recorded load for the snapshot (output.wall_loads, which
+        the case check ties to probes.boundary_forces, so the solver keeps one per particle)."""
         if not self.case.output.wall_loads:
             return None
         s = self.solver
         f = s.boundary_force
-        kind = self.state.particles.kind
-        on = kind == BOUNDARY
-        fx = np.where(on, f["dx"] + f["vx"], 0.0) if f["dx"].size == kind.size else np.zeros(kind.size)
-        fy = np.where(on, f["dy"] + f["vy"], 0.0) if f["dy"].size == kind.size else np.zeros(kind.size)
-        return {"wall_force_x": fx, "wall_force_y": fy,
+        on = self.state.particles.kind == BOUNDARY
+        return {"wall_force_x": np.where(on, f["dx"] + f["vx"], 0.0),
+                "wall_force_y": np.where(on, f["dy"] + f["vy"], 0.0),
                 "force_time": float(getattr(s, "force_time", self.state.t))}
 
     def _row(self, dt):

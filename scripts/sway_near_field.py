@@ -213,7 +213,7 @@ def hull_loads(ft, FX, by, beam, draft, dx, A, w, rho, area, phi, banded=False):
         ph = phi(np.full(n, 0.5 * beam + 1e-6), yy)
         ra[k] = -2 * ph.real.sum() * (hi - lo) / n / area
         rb[k] = -2 * w * ph.imag.sum() * (hi - lo) / n / area * math.sqrt(beam / 19.62)
-    return {"y": mid, "sph": (sa, sb), "pot": (ra, rb), "total": (sa.sum(), sb.sum())}
+    return {"y": mid, "sph": (sa, sb), "pot": (ra, rb), "total": (sa.sum(), sb.sum()), "dx": dx}
 
 
 def hull_summary(hull, draft, dx):
@@ -333,14 +333,6 @@ def write_map(field, prefix, title):
     fig.savefig(prefix + "_map.png", dpi=110)
 
 
-def res_dx(r, path):
-    res = open_result(path)
-    try:
-        return res.case.solver.dx
-    finally:
-        res.close()
-
-
 def write(path, prefix, note=None, deep=False, cell_map=False, map_reach=None):
     r, ref, wall, surf, wave, per_period, field, hull = analyse(path, deep, cell_map, map_reach)
     rows = ["where,x,y,n_x,sph_in_phase,sph_quadrature,potential_in_phase,potential_quadrature"]
@@ -372,7 +364,7 @@ def write(path, prefix, note=None, deep=False, cell_map=False, map_reach=None):
           f"| radiated wave, 0.5-1 L from the body, per unit A | {wave['sph']:.3f} | "
           f"{wave['pot']:.3f} |", ""] + ([note, ""] if note else [])
     if hull is not None:
-        md += hull_summary(hull, r["draft"], res_dx(r, path)) + [""]
+        md += hull_summary(hull, r["draft"], hull["dx"]) + [""]
         rows = ["y,a_run,a_potential,b_run,b_potential"]
         for k in range(hull["y"].size):
             rows.append(f"{hull['y'][k]:.5f},{hull['sph'][0][k]:.6f},{hull['pot'][0][k]:.6f},"

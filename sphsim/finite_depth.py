@@ -115,3 +115,46 @@ def rectangle_sway_field(beam: float, draft: float, depth: float, omega: float, 
         out[inner] = (s["gap"][0] * x[inner] / half
                       + np.sum(s["gap"][None, 1:] * ratio * np.cos(lam * z[inner, None]), axis=1))
     return out
+
+
+def rectangle_sway_transient(beam: float, draft: float, depth: float, omega: float,
+                             ramp_time: float, t_end: float, g: float = 9.81,
+                             modes: int = 40, frequencies: int = 60,
+                             samples_per_period: int = 100):
+    """(t, F): the linear potential-flow force per unit length and density on the rectangle moved
+    from rest by x(t) = r(t) sin(omega t), sphsim's ramped sway (sphsim/motion.py ramp), over
+    0 <= t <= t_end, in an unbounded tank of this depth: the start-up transient included, the
+    tank's ends and damping layers left out. Fourier synthesis F = ifft(H X) with the frequency
+    response H(w) = w^2 a22(w) - i w b22(w) of `rectangle_sway` (Cummins 1962: the same force as
+    the impulse-response convolution), a22 and b22 as cubic splines through `frequencies` points
+    over (0, 3 omega], a22 held at its last value above and b22 zero (the defaults move the
+    fitted coefficients by under 0.01% against 400 modes and 240 points); the motion is held to 1.5 t_end + 20 periods and tapered off, and
+    the record padded to eight times that, so that neither the taper nor the transform's
+    periodicity reaches t_end. Fitted over postprocess's window it tells how much of what a run
+    reads is the transient and not the steady coefficients (docs/validation/sway.md, session 32)."""
+    from scipy.interpolate import CubicSpline
+
+    from .motion import ramp
+
+    P = 2 * math.pi / omega
+    dt = P / samples_per_period
+    hold = 1.5 * t_end + 20 * P
+    n = int(math.ceil(8 * (hold + 4 * P) / dt))
+    n += n % 2
+    t = np.arange(n) * dt
+    r = np.array([ramp(tt, ramp_time)[0] for tt in t[t < hold + 4 * P]])
+    r = np.concatenate([r, np.zeros(n - r.size)])
+    off = (t >= hold) & (t < hold + 4 * P)
+    r[off] *= 0.5 * (1.0 + np.cos(math.pi * (t[off] - hold) / (4 * P)))
+    x = r * np.sin(omega * t)
+    w = 2 * math.pi * np.fft.rfftfreq(n, dt)
+    grid = np.linspace(3.0 * omega / frequencies, 3.0 * omega, frequencies)
+    coeff = [rectangle_sway(beam, draft, depth, wg, g, 1.0, modes) for wg in grid]
+    inside = w <= grid[-1]
+    a = np.full(w.shape, coeff[-1]["a22"])
+    b = np.zeros(w.shape)
+    a[inside] = CubicSpline(grid, [c["a22"] for c in coeff])(w[inside])
+    b[inside] = CubicSpline(grid, [c["b22"] for c in coeff])(w[inside])
+    F = np.fft.irfft((a * w**2 - 1j * b * w) * np.fft.rfft(x), n)
+    keep = t <= t_end + 1e-12 * t_end
+    return t[keep], F[keep]

@@ -127,3 +127,33 @@ def test_field_in_deep_water_matches_the_panel_method_field():
     p = pt.field_potential(f, x, y)
     scale = np.abs(pt.field_potential(f, np.full(20, 0.201), -np.linspace(0.005, 0.195, 20))).max()
     assert np.abs(e - p).max() < 0.01 * scale
+
+
+@pytest.mark.parametrize("wp", [0.5, 1.0, 1.5])
+def test_the_sway_window_leaves_the_start_up_transient_out(wp):
+    """The linear force for sphsim's ramped motion (finite_depth.rectangle_sway_transient), in
+    the sway sizing's tank depth with its two-period ramp and five cycles: fitted long after the
+    ramp it is the steady a', b' (0.1%: the synthesis itself); over postprocess's window
+    (post.coefficients.default_window, one period after the ramp) within 0.5%, so the window
+    does not bias a run's coefficients; over the period right after the ramp a' is still 1-15%
+    off (1.7%, 15%, 1.1% at omega' 0.5, 1.0, 1.5), which is why the window waits that period."""
+    from sphsim.config import Sway
+    from sphsim.post.coefficients import default_window, radiation_coefficients
+    from sphsim.sway import sizing
+
+    s = sizing(Sway(beam=B, draft=T, omega_prime=wp), G, 0.005)
+    w, P = s["omega"], 2 * math.pi / s["omega"]
+    t, F = fd.rectangle_sway_transient(B, T, s["depth"], w, s["ramp"], s["end_time"] + 12 * P)
+    steady = fd.rectangle_sway(B, T, s["depth"], w, G, 1.0, 40)
+    assert abs(F[0]) < 5e-3 * np.abs(F).max()  # at rest: causal to that level
+
+    def fit(win):
+        r = radiation_coefficients(t, F, 1.0, w, win, 1.0, B * T, B, G)
+        return r["a_prime"] / steady["a22_prime"] - 1, r["b_prime"] / steady["b22_prime"] - 1
+
+    late = fit((s["end_time"] + 6 * P, s["end_time"] + 11 * P))
+    assert max(map(abs, late)) < 1e-3
+    window = fit(default_window(s["ramp"], w, s["end_time"], math.inf))
+    assert max(map(abs, window)) < 5e-3
+    first = fit((s["ramp"], s["ramp"] + 1.001 * P))
+    assert abs(first[0]) > 0.01

@@ -59,6 +59,20 @@ def section_of(boundary, draft: float, panels: int | None = None):
                       panels or pt.REFERENCE_PANELS)
 
 
+def reflection_time(gap: float, omega: float, g: float = 9.81) -> float:
+    """When the first waves reflected from an end wall `gap` away from the body's side are back
+    at it, at the deep-water group speed g / 2 omega."""
+    return 2 * gap / (g / (2 * omega))
+
+
+def default_window(ramp: float, omega: float, t_last: float, t_back: float) -> tuple:
+    """The fit window of a sway run: from one period after the ramp (the start-up transient
+    then moves a linear potential-flow fit by at most 0.2%; over the first period after the
+    ramp by up to 15% in a', finite_depth.rectangle_sway_transient, tests/test_finite_depth.py)
+    to the end of the run or the reflections' return, whichever is first."""
+    return (ramp + 2 * math.pi / omega, min(t_last, t_back))
+
+
 def sway_analysis(res, window=None) -> list[dict]:
     """Coefficients of every boundary in sinusoidal sway (motion.axis = x) whose force was
     recorded, against the deep-water potential-flow reference of its section (rectangle, or half-immersed circle)
@@ -90,11 +104,9 @@ def sway_analysis(res, window=None) -> list[dict]:
         circle = b.shape == "circle"
         area = (0.5 * math.pi * (0.5 * beam) ** 2 if abs(draft - 0.5 * beam) < 1e-9 * beam
                 else float("nan")) if circle else beam * draft
-        T = 2 * math.pi / mo.omega
-        cg = g / (2 * mo.omega)
         gap = min(b.x[0], case.domain.length - b.x[1])
-        t_back = 2 * gap / cg
-        win = window or (mo.ramp + T, min(float(t[-1]), t_back))
+        t_back = reflection_time(gap, mo.omega, g)
+        win = window or default_window(mo.ramp, mo.omega, float(t[-1]), t_back)
         part = "dynamic" if f"force_dynamic_x_{b.name}" in ser else "pressure"
         F = ser[f"force_{part}_x_{b.name}"].values + ser[f"force_viscous_x_{b.name}"].values
         if not math.isfinite(area):

@@ -9,9 +9,11 @@
 # Resumable: a point already finished in OUT_DIR is not run again (sphsim sweep).
 # Usage: [OMEGAS=0.5,...] [DXS=0.01,...] scripts/sway_curve.sh [OUT_DIR [OUT.md]]
 #        (default out/sway_curve and docs/validation/sway_curve.md)
-# Cost: about 155 minutes on the two cores from the points' session-25 runs
-# (docs/validation/sway_curve.md), about 124 minutes with five dx 0.0025 points re-timed in
-# session 26 (README, sway); the dx 0.0025 points from omega' 1.0 up are most of it.
+# Cost: with water's viscosity (session 32, docs/validation/sway_curve_laminar.md) 262 minutes
+# of one-thread runs, at least 131 on the two cores; with the artificial term about 155
+# minutes from the points' session-25 runs (docs/validation/sway_curve.md), about 124 with
+# five dx 0.0025 points re-timed in session 26; the dx 0.0025 points from omega' 1.0 up are
+# most of it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=${PY:-.venv/bin/python}

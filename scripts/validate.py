@@ -27,8 +27,9 @@ omega' = 0.5 / 0.5 / 0.5 / 0.8 to 1.5, the circle at dx = 0.02; about 105 minute
 sway_convergence_wf0.md and sway_sweep_circle_wf0.md, and the rectangle's finest runs against
 the reference at their tank's depth into sway_depth.md (scripts/sway_depth.py).
 `--sway-curve` runs the rectangle's curve as the case now is (ISPH, wall factor 0, the default
-amplitude at Keulegan-Carpenter 0.08), each omega' at the dx of its resolution study, as one
-`sphsim sweep --zip` (scripts/sway_curve.sh; its cost in sway_curve.md), into sway_curve.md.
+amplitude at Keulegan-Carpenter 0.08, water's viscosity at dx <= T / 20), each omega' at the dx
+of its resolution study, as one `sphsim sweep --zip` (scripts/sway_curve.sh; at least 131
+minutes, sway_curve_laminar.md), into sway_curve.md.
 """
 
 from __future__ import annotations

@@ -127,10 +127,11 @@ def rectangle_sway_transient(beam: float, draft: float, depth: float, omega: flo
     tank's ends and damping layers left out. Fourier synthesis F = ifft(H X) with the frequency
     response H(w) = w^2 a22(w) - i w b22(w) of `rectangle_sway` (Cummins 1962: the same force as
     the impulse-response convolution), a22 and b22 as cubic splines through `frequencies` points
-    over (0, 3 omega], a22 held at its last value above and b22 zero (the defaults move the
-    fitted coefficients by under 0.01% against 400 modes and 240 points); the motion is held to 1.5 t_end + 20 periods and tapered off, and
-    the record padded to eight times that, so that neither the taper nor the transform's
-    periodicity reaches t_end. Fitted over postprocess's window it tells how much of what a run
+    over (0, 3 omega], a22 held at its last value above and b22 zero (fitted over the sway
+    window, a' and b' against the steady values at the same modes move by 0.01% or less from 40
+    to 240 points or 20 to 40 modes); the motion is held to 1.5 t_end + 20 periods and tapered
+    off, and the record padded to eight times that, so that neither the taper nor the
+    transform's periodicity reaches t_end. Fitted over postprocess's window it tells how much of what a run
     reads is the transient and not the steady coefficients (docs/validation/sway.md, session 32)."""
     from scipy.interpolate import CubicSpline
 

@@ -136,7 +136,8 @@ def test_the_sway_window_leaves_the_start_up_transient_out(wp):
     ramp it is the steady a', b' (0.1%: the synthesis itself); over postprocess's window
     (post.coefficients.default_window, one period after the ramp) within 0.5%, so the window
     does not bias a run's coefficients; over the period right after the ramp a' is still 1-18%
-    off (1.7%, 15%, 1.1% at omega' 0.5, 1.0, 1.5; 18% at 1.1), which is why the window waits that period."""
+    off (1.7%, 15%, 1.1% at omega' 0.5, 1.0, 1.5; 18% at 1.1), which is why the window waits
+    that period."""
     from sphsim.config import Sway
     from sphsim.post.coefficients import default_window, radiation_coefficients
     from sphsim.sway import sizing

@@ -67,9 +67,10 @@ def reflection_time(gap: float, omega: float, g: float = 9.81) -> float:
 
 def default_window(ramp: float, omega: float, t_last: float, t_back: float) -> tuple:
     """The fit window of a sway run: from one period after the ramp (the start-up transient
-    then moves a linear potential-flow fit by at most 0.2%; over the first period after the
-    ramp by up to 18% in a', finite_depth.rectangle_sway_transient, tests/test_finite_depth.py)
-    to the end of the run or the reflections' return, whichever is first."""
+    then moves a linear potential-flow fit of the rectangle by at most 0.5%; over the first
+    period after the ramp by up to 18% in a': finite_depth.rectangle_sway_transient,
+    docs/validation/sway_window.md) to the end of the run or the reflections' return,
+    whichever is first."""
     return (ramp + 2 * math.pi / omega, min(t_last, t_back))
 
 

@@ -36,7 +36,9 @@ Deep-water radiated waves have length L = 2 pi g / omega^2 and group speed c_g =
   dx = T / 20 (omega' 0.5, 2.5 m of water) b' +10.7% -> +3.2%. Coarser runs keep the
   artificial term: at T / 5 (dx 0.04) water's viscosity alone left the force in the
   particles' noise (b' -12.8% over two cycles, against -5.6% with the term)
-  (docs/validation/sway.md, session 31).
+  (docs/validation/sway.md, session 31). The circle at T / 20 loses by it: b' 5-8% lower at
+  omega' 0.6-0.8 than with the artificial term (session 32); the rectangle's 5% target is
+  what the threshold serves.
 Keys the case gives itself (domain, fluid, boundaries, damping, solver.dx, solver.end_time,
 solver.isph.density_invariant, solver.isph.surface_guard, physics.viscosity.model) are kept
 as given.

@@ -23,7 +23,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from sphsim.post.coefficients import sway_analysis  # noqa: E402
+from sphsim.post.coefficients import sway_analysis, sway_force  # noqa: E402
 from sphsim.post.result import open_result  # noqa: E402
 
 HARMONICS = 3
@@ -43,11 +43,8 @@ def analyse(path, extra):
     try:
         r = sway_analysis(res)[0]
         body = next(b for b in res.case.boundaries if b.name == r["body"])
-        ser = res.series
         w = body.motion.omega
-        t = ser["force_time"].values if "force_time" in ser else ser["time"].values
-        F = (ser[f"force_{r['force']}_x_{body.name}"].values
-             + ser[f"force_viscous_x_{body.name}"].values)
+        t, F, _ = sway_force(res.series, body.name)
     finally:
         res.close()
     t0, t1 = r["window"]

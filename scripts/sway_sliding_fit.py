@@ -20,7 +20,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from sphsim.post.coefficients import radiation_coefficients, sway_analysis  # noqa: E402
+from sphsim.post.coefficients import radiation_coefficients, sway_analysis, sway_force  # noqa: E402
 from sphsim.post.result import open_result  # noqa: E402
 
 
@@ -29,9 +29,7 @@ def sliding(path: str, step: float = 0.25):
     res = open_result(path)
     try:
         base = sway_analysis(res)[0]
-        s = res.series
-        t = s["force_time"].values
-        F = s["force_dynamic_x_body"].values + s["force_viscous_x_body"].values
+        t, F, _ = sway_force(res.series, base["body"])
         mo = res.case.boundaries[0].motion
         period = 2 * np.pi / mo.omega
         rows = []

@@ -74,6 +74,16 @@ def default_window(ramp: float, omega: float, t_last: float, t_back: float) -> t
     return (ramp + 2 * math.pi / omega, min(t_last, t_back))
 
 
+def sway_force(series, body: str):
+    """(t, F, part): the x force on `body` that the sway fit uses, the dynamic pressure part
+    (the pressure part where a result predates the dynamic columns) plus the viscous part, at
+    the times it belongs to (`force_time` where the solver records it, ISPH)."""
+    part = "dynamic" if f"force_dynamic_x_{body}" in series else "pressure"
+    F = series[f"force_{part}_x_{body}"].values + series[f"force_viscous_x_{body}"].values
+    t = series["force_time"].values if "force_time" in series else series["time"].values
+    return t, F, part
+
+
 def sway_analysis(res, window=None) -> list[dict]:
     """Coefficients of every boundary in sinusoidal sway (motion.axis = x) whose force was
     recorded, against the deep-water potential-flow reference of its section (rectangle, or half-immersed circle)
@@ -108,11 +118,9 @@ def sway_analysis(res, window=None) -> list[dict]:
         gap = min(b.x[0], case.domain.length - b.x[1])
         t_back = reflection_time(gap, mo.omega, g)
         win = window or default_window(mo.ramp, mo.omega, float(t[-1]), t_back)
-        part = "dynamic" if f"force_dynamic_x_{b.name}" in ser else "pressure"
-        F = ser[f"force_{part}_x_{b.name}"].values + ser[f"force_viscous_x_{b.name}"].values
+        tf, F, part = sway_force(ser, b.name)
         if not math.isfinite(area):
             continue  # a circle not floating half-immersed: no reference here
-        tf = ser["force_time"].values if "force_time" in ser else t
         r = radiation_coefficients(tf, F, mo.amplitude, mo.omega, win, rho, area, beam, g)
         ref = pt.solve(section_of(b, draft), mo.omega, g)
         r.update({"body": b.name, "force": part, "beam": beam, "draft": draft, "section": b.shape,

@@ -249,6 +249,19 @@ def test_near_field_script_reads_the_run_as_potential_flow_does(tmp_path):
     assert (tmp_path / "nf.png").stat().st_size > 0 and "a' from" in (tmp_path / "nf.md").read_text()
     assert (tmp_path / "nf_map.png").stat().st_size > 0
     assert "under the keel" in (tmp_path / "nf.md").read_text()
+    # scripts/sway_wall_lag.py on the same run: the body's motion as prescribed, the water on
+    # both sides moving with it (a sign slip on one side would turn its ratio negative), and
+    # the potential's ratio at the side the unit normal velocity of the body, a little late
+    spec = importlib.util.spec_from_file_location("lag", ROOT / "scripts" / "sway_wall_lag.py")
+    lag = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(lag)
+    w = lag.analyse(out, [0.0, 1.0, 2.0], (1.0, 1.0))
+    assert w["amplitude"] == pytest.approx(0.02, rel=0.01)
+    assert w["snapshots"] >= 16
+    first = w["rows"][0]
+    assert 0.9 < first["potential"].real < 1.0 and -0.1 < first["potential"].imag < 0.0
+    for side in ("right", "left", "right_x", "left_x"):
+        assert first[side].real > 0.3
 
 
 @pytest.mark.parametrize("scheme", ["wcsph", "isph"])

@@ -32,14 +32,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from sphsim.finite_depth import rectangle_sway_field  # noqa: E402
 from sphsim.post.coefficients import sway_analysis  # noqa: E402
 from sphsim.post.result import open_result  # noqa: E402
+from sphsim.post.waves import harmonic_fit  # noqa: E402
 
 
 def _phasor(t, f, omega):
     """The complex amplitude c of f = Re(c e^(i omega t)) + mean + second harmonic."""
-    M = np.column_stack([np.ones_like(t), np.cos(omega * t), np.sin(omega * t),
-                         np.cos(2 * omega * t), np.sin(2 * omega * t)])
-    c, *_ = np.linalg.lstsq(M, f, rcond=None)
-    return complex(c[1], -c[2])
+    _, cos, sin, _ = harmonic_fit(t, f, omega, 2)
+    return complex(cos[0], -sin[0])
 
 
 def analyse(path, edges, margins=(2.0, 4.0)):
@@ -64,7 +63,7 @@ def analyse(path, edges, margins=(2.0, 4.0)):
         tag = snaps["tag"].values
         on_body = tag == names.index(body.name)
         water = tag == names.index(case.fluid[0].name)
-        x_rest = snaps["x"].values[0][on_body].mean()
+        x_rest = snaps["x"][0].values[on_body].mean()
         centre = 0.5 * (body.x[0] + body.x[1])
         lo, hi = -draft + margins[0] * dx, -margins[1] * dx
         if lo >= hi:
@@ -73,17 +72,15 @@ def analyse(path, edges, margins=(2.0, 4.0)):
         shift = np.empty(keep.size)
         speeds = np.full((2, len(edges) - 1, keep.size), np.nan)
         moves = np.full((2, len(edges) - 1, keep.size), np.nan)
-        tracked = None
+        tracked = {}
         for n, k in enumerate(keep):
-            x = snaps["x"].values[k]
-            y = snaps["y"].values[k] - level
-            u = snaps["u"].values[k]
+            x = snaps["x"][k].values
+            y = snaps["y"][k].values - level
+            u = snaps["u"][k].values
             shift[n] = x[on_body].mean() - x_rest
+            rows = water & (y > lo) & (y < hi)
             for s, side in enumerate((1.0, -1.0)):
                 gap = side * (x - centre - shift[n]) - 0.5 * beam
-                rows = water & (y > lo) & (y < hi)
-                if n == 0:
-                    tracked = tracked or {}
                 for b in range(len(edges) - 1):
                     m = rows & (gap > edges[b] * dx) & (gap <= edges[b + 1] * dx)
                     if m.any():
@@ -111,8 +108,7 @@ def analyse(path, edges, margins=(2.0, 4.0)):
         dis = [_phasor(tt, moves[s, b], omega) / xb for s in range(2)]
         rows.append({"band": f"{edges[b]:g}-{edges[b + 1]:g}", "right": sph[0], "left": sph[1],
                      "right_x": dis[0], "left_x": dis[1], "potential": pot})
-    return {"path": str(path), "dx": dx, "omega": omega, "depth": depth,
-            "dt": dt,
+    return {"path": str(path), "dx": dx, "omega": omega, "depth": depth, "dt": dt,
             "snapshots": int(keep.size), "amplitude": abs(xb), "rows": rows}
 
 

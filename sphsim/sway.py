@@ -210,8 +210,9 @@ def reference_note(sw, g: float = 9.81, dx: float | None = None) -> str:
     line += (f"\nreflections from the end walls back at the body at t = {back:.4g} s (group "
              f"speed at this depth), the run ends at {s['end_time']:.4g} s")
     if back < s["end_time"] - 0.5 * s["period"]:  # deep water puts them at the end
-        line += (f": the last {s['end_time'] - back:.3g} s may hold them; a longer "
-                 f"sway.side_factor or postprocess --window keeps them out")
+        need = math.ceil(100.0 * side_factor_for(sw, g, dx)) / 100.0
+        line += (f": the last {s['end_time'] - back:.3g} s may hold them; sway.side_factor "
+                 f"{need:g} or postprocess --window keeps them out")
     low = transient_low_omega(s["omega"], sw.ramp_periods)
     fast = path / float(group_speed(low, s["depth"], g))
     line += (f"\nthe start-up transient of the {sw.ramp_periods:g}-period ramp reaches down to "
@@ -219,6 +220,17 @@ def reference_note(sw, g: float = 9.81, dx: float | None = None) -> str:
              f"t = {fast:.4g} s (the window starts at {s['ramp'] + s['period']:.4g} s); a longer "
              f"sway.ramp_periods, sway.side_factor or sway.damping_factor delays or weakens them")
     return line
+
+
+def side_factor_for(sw, g: float = 9.81, dx: float | None = None) -> float:
+    """The side factor whose free water keeps the end walls' reflections, at the group speed
+    of the tank's depth, out of the run: 2 (side + layer) / c_g(d) = end time. In deep water
+    that is 1 for the default ramp, layer and cycles; in shallower water the waves are faster
+    (at k d 1.7, a quarter wave length deep, 1.3; docs/validation/sway.md, session 33)."""
+    from .theory import group_speed
+    s = sizing(sw, g, dx)
+    side = 0.5 * float(group_speed(s["omega"], s["depth"], g)) * s["end_time"] - s["layer"]
+    return max(side, sw.beam) / s["wavelength"]
 
 
 def transient_low_omega(omega: float, ramp_periods: float) -> float:

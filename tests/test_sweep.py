@@ -2,8 +2,10 @@
 frequency pay only for the tank it needs."""
 
 import math
+import re
 
 import numpy as np
+
 import pytest
 import xarray as xr
 from typer.testing import CliRunner
@@ -131,6 +133,19 @@ def test_check_gives_the_reference_at_the_tank_depth_and_warns_of_early_reflecti
     longer = case_from_text(SWAY.replace("omega_prime: 1.0",
                                          "omega_prime: 1.0\n  depth: 0.3\n  side_factor: 1.35"))
     assert "may hold them" not in reference_note(longer.sway, longer.g)
+    # the side factor the warning names keeps the reflections out, and one a little shorter
+    # does not
+    from sphsim.sway import side_factor_for
+    need = float(re.search(r"sway\.side_factor ([0-9.]+)", reference_note(shallow.sway,
+                                                                         shallow.g)).group(1))
+    assert 1.1 < need < 1.35 and need == pytest.approx(side_factor_for(shallow.sway, shallow.g),
+                                                       abs=0.01)
+    for f, warned in ((need, False), (need - 0.05, True)):
+        c = case_from_text(SWAY.replace("omega_prime: 1.0",
+                                        f"omega_prime: 1.0\n  depth: 0.3\n  side_factor: {f}"))
+        note = reference_note(c.sway, c.g)
+        back = float(re.search(r"back at the body at t = ([0-9.]+) s", note).group(1))
+        assert (back < c.solver.end_time) == warned
     r = runner.invoke(app, ["check", str(CASES / "sway_rectangle.yaml")])
     assert r.exit_code == 0 and "at the tank's depth" in r.output
 

@@ -145,7 +145,8 @@ def analyse(path) -> dict:
                                               "a_prime_potential", "b_prime_potential",
                                               "a_prime_error", "b_prime_error")})
                 for k in ("a_prime_scatter", "b_prime_scatter", "cycles", "depth",
-                          "a_prime_finite_depth", "b_prime_finite_depth"):
+                          "a_prime_finite_depth", "b_prime_finite_depth", "step",
+                          "a_prime_half_step_earlier", "b_prime_half_step_earlier"):
                     if k in r:
                         row[k] = r[k]
         if case.wavemaker is not None and case.probes.gauges:

@@ -38,3 +38,26 @@ def test_window_shorter_than_a_period_is_refused():
     t = np.linspace(0, 1, 100)
     with pytest.raises(ValueError, match="less than one period"):
         radiation_coefficients(t, np.sin(t), 0.01, 2.0, window=(0.0, 1.0))
+
+
+def test_force_step_is_the_solvers_step_and_half_a_step_moves_a_pure_inertia_into_damping():
+    """A pure inertia force (a = 120 kg/m, b = 0) recorded half a step late, as ISPH's load on
+    a submerged circle reads (docs/validation/sway.md, session 34): fitted at the recorded
+    time it shows b = a omega^2 dt / 2; read half a step earlier (what sway_analysis reports as
+    *_half_step_earlier, with the step from force_step) the damping is gone."""
+    import xarray as xr
+
+    from sphsim.post.coefficients import force_step
+    a, A, omega, dt = 120.0, 0.01, 10.0, 0.01
+    t_end = np.arange(1, 400) * dt
+    ft = t_end - dt
+    F = a * omega**2 * A * np.sin(omega * (ft - 0.5 * dt))
+    ser = xr.Dataset({"force_time": ("time", ft)}, coords={"time": t_end})
+    assert force_step(ser) == pytest.approx(dt)
+    assert force_step(xr.Dataset(coords={"time": t_end})) == pytest.approx(dt)
+    T = 2 * math.pi / omega
+    late = radiation_coefficients(ft, F, A, omega, (T, 5 * T))
+    early = radiation_coefficients(ft - 0.5 * force_step(ser), F, A, omega, (T, 5 * T))
+    assert late["b"] == pytest.approx(a * omega**2 * 0.5 * dt, rel=0.01)
+    assert abs(early["b"]) < 1e-6 * a * omega
+    assert early["a"] == pytest.approx(a, rel=1e-6)

@@ -84,6 +84,18 @@ def sway_force(series, body: str):
     return t, F, part
 
 
+def force_step(series) -> float:
+    """The median time step of a run's force record: time - force_time where the solver
+    records when its loads belong (ISPH), else the spacing of the rows."""
+    t = series["time"].values
+    if "force_time" in series:
+        d = t - series["force_time"].values
+    else:
+        d = np.diff(t)
+    d = d[d > 0]
+    return float(np.median(d)) if d.size else 0.0
+
+
 def sway_analysis(res, window=None) -> list[dict]:
     """Coefficients of every boundary in sinusoidal sway (motion.axis = x) whose force was
     recorded, against the deep-water potential-flow reference of its section (rectangle, or half-immersed circle)
@@ -96,7 +108,15 @@ def sway_analysis(res, window=None) -> list[dict]:
     step, a pure inertia force would read as a damping of a omega^2 dt (measured on a submerged
     circle at dx = 0.02 m: b 224 -> 71 kg m-1 s-1 of an added mass of 118 kg m-1).
     A rectangle also gets the reference at the tank's own depth (sphsim/finite_depth.py:
-    a_prime_finite_depth, b_prime_finite_depth), the one its tank actually holds."""
+    a_prime_finite_depth, b_prime_finite_depth), the one its tank actually holds.
+
+    a_prime_half_step_earlier, b_prime_half_step_earlier: the same fit with the force read
+    half a step (`step`) earlier. Which of the two times the force belongs to is not settled
+    (docs/validation/sway.md, session 34: on the submerged circle, where b = 0, the earlier
+    time takes the damping to zero at two steps; on the floating rectangle the recorded time
+    gives a' that agrees across two steps, the earlier one does not). The difference, about
+    b' omega dt / (2 omega') in a' and a' omega' omega dt / 2 in b', is the time step's share
+    of the uncertainty beside the cycle scatter."""
     from .. import potential as pt
     from ..finite_depth import rectangle_sway
     case, ser = res.case, res.series
@@ -122,6 +142,11 @@ def sway_analysis(res, window=None) -> list[dict]:
         if not math.isfinite(area):
             continue  # a circle not floating half-immersed: no reference here
         r = radiation_coefficients(tf, F, mo.amplitude, mo.omega, win, rho, area, beam, g)
+        dt = force_step(ser)
+        early = radiation_coefficients(tf - 0.5 * dt, F, mo.amplitude, mo.omega, win, rho, area,
+                                       beam, g)
+        r.update({"step": dt, "a_prime_half_step_earlier": early["a_prime"],
+                  "b_prime_half_step_earlier": early["b_prime"]})
         ref = pt.solve(section_of(b, draft), mo.omega, g)
         r.update({"body": b.name, "force": part, "beam": beam, "draft": draft, "section": b.shape,
                   "reflection_returns_at": t_back,

@@ -76,7 +76,8 @@ def postprocess(path, outdir=None, window=None) -> dict:
                 (out / "sway.json").write_text(json.dumps(sw, indent=2))
                 keys = ("body", "omega_prime", "a_prime", "a_prime_potential", "b_prime",
                         "b_prime_potential", "depth", "a_prime_finite_depth",
-                        "b_prime_finite_depth", "cycles", "window")
+                        "b_prime_finite_depth", "cycles", "window", "step",
+                        "a_prime_half_step_earlier", "b_prime_half_step_earlier")
                 summary["sway"] = [{k: r[k] for k in keys if k in r} for r in sw]
                 summary["files"].append(str(out / "sway.json"))
         (out / "summary.json").write_text(json.dumps(summary, indent=2))

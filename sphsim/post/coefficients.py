@@ -113,7 +113,7 @@ def sway_analysis(res, window=None) -> list[dict]:
     a_prime_half_step_earlier, b_prime_half_step_earlier: the same fit with the force read
     half a step (`step`) earlier. Which of the two times the force belongs to is not settled
     (docs/validation/sway.md, session 34: on the submerged circle, where b = 0, the earlier
-    time takes the damping to zero at two steps; on the floating rectangle the recorded time
+    time takes the damping to zero at three steps; on the floating rectangle the recorded time
     gives a' that agrees across two steps, the earlier one does not). The difference, about
     b' omega dt / (2 omega') in a' and a' omega' omega dt / 2 in b', is the time step's share
     of the uncertainty beside the cycle scatter."""

@@ -1,11 +1,11 @@
 """When does ISPH's load on a moving body belong? The submerged circle of
 cases/submerged_circle.yaml (pure inertia: b = 0 in potential flow, its waves e^(-2kd) = 1e-5
 weak) at dx 0.02 m, ISPH with the sway block's density-invariant weight 1 and water's
-viscosity, at two steps (and with the weight 0), fitted with the dynamic force read c steps
-before its recorded time (force_time, the start of the step) for c = 0, 1/4, 1/2, 3/4, 1.
-A reading whose damping is nil at both steps is the time the load belongs to.
+viscosity, at three steps (and with the weight 0 at two), fitted with the dynamic force read c
+steps before its recorded time (force_time, the start of the step) for c = 0, 1/4, 1/2, 3/4,
+1. A reading whose damping is nil at every step is the time the load belongs to.
 
-    python scripts/submerged_force_timing.py     # six runs, about 3 minutes on one core each
+    python scripts/submerged_force_timing.py     # five runs, about 70 s of one core in all
 
 Writes docs/validation/submerged_force_timing.md (docs/validation/sway.md, session 34).
 """

@@ -12,7 +12,6 @@ Writes docs/validation/submerged_force_timing.md (docs/validation/sway.md, sessi
 
 from __future__ import annotations
 
-import math
 import sys
 import tempfile
 import time
@@ -20,14 +19,14 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from sphsim.config import load_case  # noqa: E402
 from sphsim.post.coefficients import force_step, radiation_coefficients  # noqa: E402
 from sphsim.post.result import open_result  # noqa: E402
 from sphsim.simulation import Simulation  # noqa: E402
+from submerged_added_mass import A, CASE, OMEGA, T  # noqa: E402
 
-OMEGA, A = 10.0, 0.01
-T = 2 * math.pi / OMEGA
 SHIFTS = (0.0, 0.25, 0.5, 0.75, 1.0)
 BASE = ["solver.scheme=isph", "solver.dx=0.02", "physics.viscosity.model=laminar"]
 RUNS = [("weight 1", ["solver.isph.density_invariant=1.0"]),
@@ -43,8 +42,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for k, (label, over) in enumerate(RUNS):
             out = Path(tmp) / f"run{k}.nc"
-            case = load_case(ROOT / "cases" / "submerged_circle.yaml",
-                             [*BASE, f"output.path={out}", *over])
+            case = load_case(CASE, [*BASE, f"output.path={out}", *over])
             t0 = time.time()
             Simulation(case, overwrite=True).run()
             wall = time.time() - t0

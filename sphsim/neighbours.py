@@ -95,50 +95,13 @@ class Pairs(NamedTuple):
 
 @nb.njit(cache=True, parallel=True)
 def _count_pairs(x, y, cell, cell_start, nx, ncell, r2max, count):
+    """count[i + 1]: the particles j != i within sqrt(r2max) of i. The test runs on every
+    candidate, i included (at distance 0, so always in range, and taken off after): a loop
+    without the branch on j runs 22 -> 17 ms on 139,000 particles on one thread."""
     for i in nb.prange(x.size):
         k = 0
         ci = cell[i]
         if ci < ncell:
-            for dyc in range(-1, 2):
-                row = ci + dyc * nx
-                for j in range(cell_start[row - 1], cell_start[row + 2]):
-                    dx = x[i] - x[j]
-                    dy = y[i] - y[j]
-                    if dx * dx + dy * dy < r2max and j != i:
-                        k += 1
-        count[i + 1] = k
-
-
-@nb.njit(cache=True)
-def _most_candidates(cell_start, nx, ny):
-    """The largest number of particles in any 3 x 3 block of cells (the gather's candidates)."""
-    most = 0
-    for cy in range(1, ny - 1):
-        for cx in range(1, nx - 1):
-            c = cy * nx + cx
-            k = 0
-            for dyc in range(-1, 2):
-                row = c + dyc * nx
-                k += cell_start[row + 2] - cell_start[row - 1]
-            most = max(most, k)
-    return most
-
-
-@nb.njit(cache=True, parallel=True)
-def _fill_candidates(x, y, cell, cell_start, nx, ncell, r2max, cap, chunks, start, jj, r2):
-    """The j and squared distance of each pair within sqrt(r2max), in the gather order.
-    Candidates go to a local buffer without a branch (the index is written, the count moves
-    only for a pair within range): the unpredictable branch of one test per candidate cost
-    more than the tests (docs/validation/isph_profile.md, session 17)."""
-    n = x.size
-    for t in nb.prange(chunks):
-        bj = np.empty(cap, np.int32)
-        br = np.empty(cap)
-        for i in range(t * n // chunks, (t + 1) * n // chunks):
-            ci = cell[i]
-            if ci >= ncell:
-                continue
-            k = 0
             xi = x[i]
             yi = y[i]
             for dyc in range(-1, 2):
@@ -146,14 +109,39 @@ def _fill_candidates(x, y, cell, cell_start, nx, ncell, r2max, cap, chunks, star
                 for j in range(cell_start[row - 1], cell_start[row + 2]):
                     dx = xi - x[j]
                     dy = yi - y[j]
-                    d2 = dx * dx + dy * dy
-                    bj[k] = j
-                    br[k] = d2
-                    k += (d2 < r2max) & (j != i)
-            s = start[i]
-            for m in range(k):
-                jj[s + m] = bj[m]
-                r2[s + m] = br[m]
+                    k += dx * dx + dy * dy < r2max
+            k -= 1
+        count[i + 1] = k
+
+
+@nb.njit(cache=True, parallel=True)
+def _fill_candidates(x, y, cell, cell_start, nx, ncell, r2max, start, jj, r2, with_r2):
+    """The j (and, with `with_r2`, the squared distance) of each pair within sqrt(r2max), in
+    the gather order, written straight into i's slots start[i]:start[i + 1] of the output:
+    every candidate is written at the next free slot and the slot taken only when the pair is
+    in range (no unpredictable branch: session 17), the write guarded by the slot count, which
+    the test of _count_pairs fixes. 31 -> 22 ms on 139,000 particles on one thread, against
+    the local buffer of each chunk copied out after (docs/validation/isph_profile.md, session
+    35)."""
+    for i in nb.prange(x.size):
+        ci = cell[i]
+        if ci >= ncell:
+            continue
+        k = start[i]
+        e = start[i + 1]
+        xi = x[i]
+        yi = y[i]
+        for dyc in range(-1, 2):
+            row = ci + dyc * nx
+            for j in range(cell_start[row - 1], cell_start[row + 2]):
+                dx = xi - x[j]
+                dy = yi - y[j]
+                d2 = dx * dx + dy * dy
+                if k < e:
+                    jj[k] = j
+                    if with_r2:
+                        r2[k] = d2
+                k += (d2 < r2max) & (j != i)
 
 
 @lru_cache(maxsize=None)
@@ -191,15 +179,16 @@ def _fill_within(x, y, cstart, cj, r2max, start, jj, r2):
         s = start[i]
         xi = x[i]
         yi = y[i]
+        e = start[i + 1]
         for m in range(cstart[i], cstart[i + 1]):
             j = cj[m]
             dx = xi - x[j]
             dy = yi - y[j]
             d2 = dx * dx + dy * dy
-            if d2 < r2max:
+            if s < e:  # as in _fill_candidates
                 jj[s] = j
                 r2[s] = d2
-                s += 1
+            s += d2 < r2max
 
 
 class PairBuffer:
@@ -237,9 +226,8 @@ def _candidates_into(x, y, cell, cell_start, grid: Grid, radius: float, buf, ker
     _count_pairs(x, y, cell, cell_start, grid.nx, grid.ncell, radius * radius, count)
     np.cumsum(count, out=start)
     jj, r2, f = buf.arrays(int(start[-1]), kernel)
-    cap = _most_candidates(cell_start, grid.nx, grid.ny) + 1
-    _fill_candidates(x, y, cell, cell_start, grid.nx, grid.ncell, radius * radius, cap,
-                     8 * nb.get_num_threads(), start, jj, r2)
+    _fill_candidates(x, y, cell, cell_start, grid.nx, grid.ncell, radius * radius, start, jj,
+                     r2, kernel)
     return start, jj, r2, f
 
 

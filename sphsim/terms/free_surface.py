@@ -74,7 +74,9 @@ def _bins_inside(a, b):
     k0 .. k1 - 1 form a run of set bits rotated to k0, built without a loop."""
     two_pi = 2.0 * math.pi
     step = two_pi / NBINS
-    am = a % two_pi
+    # a lies in (-2 pi, 2 pi) (theta - half, |theta| <= pi, 0 < half < pi / 2): one add
+    # instead of a % two_pi, whose fmod cost more than the rest of this test together
+    am = a + two_pi if a < 0.0 else a
     k0 = int(math.ceil(am / step - 1e-12))
     k1 = int(math.floor((am + (b - a)) / step + 1e-12))
     count = k1 - k0

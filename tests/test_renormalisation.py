@@ -33,10 +33,10 @@ def test_linear_gradient_exact(kernel, jitter):
     p.reorder(perm)
     L = np.empty((p.n, 2, 2))
     pr = pair_list(p.x, p.y, cell, cs, g, case.h, kernel)
-    renormalisation(p.x, p.y, p.m, p.rho, p.kind, pr.start, pr.j, pr.f, L)
+    renormalisation(p.x, p.y, p.m / p.rho, p.kind, pr.start, pr.j, pr.f, L)
     f = 3.0 + 2.0 * p.x - 5.0 * p.y
     gx = np.empty(p.n); gy = np.empty(p.n)
-    gradient(p.x, p.y, p.m, p.rho, p.kind, f, L, pr.start, pr.j, pr.f, gx, gy)
+    gradient(p.x, p.y, p.m / p.rho, p.kind, f, L, pr.start, pr.j, pr.f, gx, gy)
     fl = p.kind == FLUID
     # every fluid particle: bulk, next to the walls (which take part as neighbours) and the
     # free surface row
@@ -48,6 +48,6 @@ def test_linear_gradient_exact(kernel, jitter):
     fu = 1.0 + 3.0 * p.x + 2.0 * p.y
     fv = -4.0 + 1.0 * p.x - 7.0 * p.y
     div = np.empty(p.n)
-    divergence(p.x, p.y, p.m, p.rho, p.kind, fu, fv, L, pr.start, pr.j, pr.f, div)
+    divergence(p.x, p.y, p.m / p.rho, p.kind, fu, fv, L, pr.start, pr.j, pr.f, div)
     np.testing.assert_allclose(div[fl], -4.0, atol=1e-9)
     assert np.all(div[~fl] == 0.0)

@@ -232,7 +232,8 @@ class ISPH:
         ksum = np.zeros(n)
         gcx = np.zeros(n)
         gcy = np.zeros(n)
-        self.free_surface(x, y, m, rho, kind, *pr, h, o.arc_radius * self.dx, arc, div_r, ksum,
+        vol = m / rho
+        self.free_surface(x, y, vol, kind, *pr, h, o.arc_radius * self.dx, arc, div_r, ksum,
                           gcx, gcy)
         fluid = kind == FLUID
         if o.free_surface == "arc":
@@ -252,7 +253,7 @@ class ISPH:
 
         if self.shift is not None:
             sx, sy, du, dv = (np.empty(n) for _ in range(4))
-            self.shift(x, y, u, v, m, rho, kind, surf8, *pr, h, self.dx, o.shifting.coefficient,
+            self.shift(x, y, u, v, vol, kind, surf8, *pr, h, self.dx, o.shifting.coefficient,
                        o.shifting.max_fraction * self.dx, sx, sy, du, dv, near)
             x += sx
             y += sy
@@ -273,8 +274,9 @@ class ISPH:
         us = np.empty(n)
         vs = np.empty(n)
         reach = np.empty(n, np.int8)
-        self.predict(x, y, u, v, rho, m, kind, pn, pr.start, pr.j, pr.f, h, self.c0, self.alpha,
-                     self.alpha_wall, self.nu, self.gx, self.gy, dt, us, vs, L, gpx, gpy, reach)
+        self.predict(x, y, u, v, rho, m, vol, kind, pn, pr.start, pr.j, pr.f, h, self.c0,
+                     self.alpha, self.alpha_wall, self.nu, self.gx, self.gy, dt, us, vs, L, gpx,
+                     gpy, reach)
         code = np.full(n, IGNORED, np.int8)
         code[fluid] = UNKNOWN_FLUID
         code[surface] = DIRICHLET
@@ -289,7 +291,7 @@ class ISPH:
         gpx[walls] = self.rho0 * (self.gx - parts.bax[walls])
         gpy[walls] = self.rho0 * (self.gy - parts.bay[walls])
         div = np.empty(n)
-        divergence(x, y, m, rho, kind, us, vs, L, pr.start, pr.j, pr.f, div)
+        divergence(x, y, vol, kind, us, vs, L, pr.start, pr.j, pr.f, div)
         t0 = self._tick("predict", t0)
 
         ids = parts.id
@@ -323,7 +325,7 @@ class ISPH:
         self.timers["solve"] += self.pressure.stats["solve_time"] - solve0
         t0 = time.perf_counter()
 
-        gradient(x, y, m, rho, kind, pn, L, pr.start, pr.j, pr.f, gpx, gpy)
+        gradient(x, y, vol, kind, pn, L, pr.start, pr.j, pr.f, gpx, gpy)
         un = us - dt * gpx / rho
         vn = vs - dt * gpy / rho
         parts.ax[fluid] = (un[fluid] - u[fluid]) / dt  # for the time step: collisions apart

@@ -150,11 +150,11 @@ def make_free_surface(kernel: str):
     K = kernel_id(kernel)
 
     @nb.njit(cache=True, parallel=True)
-    def free_surface(x, y, m, rho, kind, start, jj, pw, pf, h, radius, arc, div, ksum, gcx,
+    def free_surface(x, y, vol, kind, start, jj, pw, pf, h, radius, arc, div, ksum, gcx,
                      gcy):
         """Per fluid particle, over the pairs (start, jj, pw, pf) of neighbours.pair_list:
         arc[i] (1 on the surface), div[i] (div r), ksum[i] (sum V W) and its gradient
-        (gcx[i], gcy[i]), which points into the fluid at the surface."""
+        (gcx[i], gcy[i]), which points into the fluid at the surface; vol = m / rho."""
         n = x.size
         reach2 = min(4.0 * radius * radius, 4.0 * h * h)
         w_self = kernel_w(0.0, h, K)
@@ -170,18 +170,18 @@ def make_free_surface(kernel: str):
             dv = 0.0
             gx = 0.0
             gy = 0.0
-            ks = m[i] / rho[i] * w_self
+            ks = vol[i] * w_self
             for k in range(start[i], start[i + 1]):
                 j = jj[k]
                 dx = x[i] - x[j]
                 dy = y[i] - y[j]
                 r2 = dx * dx + dy * dy
-                vol = m[j] / rho[j]
+                vj = vol[j]
                 F = pf[k]
-                dv -= vol * r2 * F
-                gx += vol * F * dx
-                gy += vol * F * dy
-                ks += vol * pw[k]
+                dv -= vj * r2 * F
+                gx += vj * F * dx
+                gy += vj * F * dy
+                ks += vj * pw[k]
                 if r2 < reach2:
                     if r2 == 0.0:
                         mask = FULL_MASK
@@ -209,7 +209,7 @@ def detect(parts, cell, cell_start, grid, h, kernel, radius, div_threshold=1.5,
     div = np.zeros(n)
     ksum = np.zeros(n)
     pr = pair_list(parts.x, parts.y, cell, cell_start, grid, h, kernel)
-    make_free_surface(kernel)(parts.x, parts.y, parts.m, parts.rho, parts.kind, *pr, h, radius,
+    make_free_surface(kernel)(parts.x, parts.y, parts.m / parts.rho, parts.kind, *pr, h, radius,
                               arc, div, ksum, np.zeros(n), np.zeros(n))
     fluid = parts.kind == FLUID
     return {"arc": fluid & (arc == 1), "divergence": fluid & (div < div_threshold),

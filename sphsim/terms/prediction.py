@@ -23,12 +23,12 @@ def make_predict(viscosity: str):
     gradient of the pressure p of the last step and the predicted velocity; for the wall
     particles the predicted velocity and whether a fluid particle lies within 2h (`reach`, the
     walls that take part in the pressure solve). Each of these is a sum over the same pairs,
-    so one pass costs about what one of them would alone."""
+    so one pass costs about what one of them would alone. vol = m / rho per particle."""
     VISC = VISC_CODES[viscosity]
 
     @nb.njit(cache=True, parallel=True)
-    def predict(x, y, u, v, rho, m, kind, p, start, jj, pf, h, c0, alpha, alpha_w, nu, gx, gy, dt,
-                us, vs, L, gpx, gpy, reach):
+    def predict(x, y, u, v, rho, m, vol, kind, p, start, jj, pf, h, c0, alpha, alpha_w, nu, gx,
+                gy, dt, us, vs, L, gpx, gpy, reach):
         n = x.size
         eta2 = 0.01 * h * h
         for i in nb.prange(n):
@@ -58,7 +58,7 @@ def make_predict(viscosity: str):
                 dx = x[i] - x[j]
                 dy = y[i] - y[j]
                 F = pf[k]
-                Fv = F * m[j] / rho[j]
+                Fv = F * vol[j]
                 ma -= dx * dx * Fv
                 mb -= dx * dy * Fv
                 md -= dy * dy * Fv

@@ -5,6 +5,10 @@
 so that sum_j V_j (f_j - f_i) grad~_i W_ij is exact for linear f wherever the 2x2 moment matrix
 is invertible. Where it is near singular (a particle with too few neighbours, e.g. spray), L_i
 is the identity and the plain gradient is used.
+
+The sums take each particle's volume V = m / rho from an array made once a step: a division in
+every pair's term cost about a fifth of the gradient's time (8.4 -> 6.4 ms on 139,000 particles
+on one thread; docs/validation/isph_profile.md, session 35).
 """
 
 from __future__ import annotations
@@ -25,9 +29,9 @@ def invert_moment(a, b, c, d):
 
 
 @nb.njit(cache=True, parallel=True)
-def renormalisation(x, y, m, rho, kind, start, jj, pf, out):
+def renormalisation(x, y, vol, kind, start, jj, pf, out):
     """Fill out[i] (n x 2 x 2) with L_i for every particle that is not LOST, over the pairs
-    (start, jj, pf) of neighbours.pair_list."""
+    (start, jj, pf) of neighbours.pair_list; vol = m / rho per particle."""
     for i in nb.prange(x.size):
         a = 0.0
         b = 0.0
@@ -38,7 +42,7 @@ def renormalisation(x, y, m, rho, kind, start, jj, pf, out):
                 j = jj[k]
                 dx = x[i] - x[j]
                 dy = y[i] - y[j]
-                F = pf[k] * m[j] / rho[j]
+                F = pf[k] * vol[j]
                 # (x_j - x_i) (x) grad_i W = -(dx, dy) (x) (dx, dy) F
                 a -= dx * dx * F
                 b -= dx * dy * F
@@ -48,7 +52,7 @@ def renormalisation(x, y, m, rho, kind, start, jj, pf, out):
 
 
 @nb.njit(cache=True, parallel=True)
-def gradient(x, y, m, rho, kind, f, L, start, jj, pf, gx, gy):
+def gradient(x, y, vol, kind, f, L, start, jj, pf, gx, gy):
     """Renormalised SPH gradient of a scalar field, sum_j V_j (f_j - f_i) L_i grad_i W_ij, over
     the pairs (start, jj, pf) of neighbours.pair_list."""
     for i in nb.prange(x.size):
@@ -56,7 +60,7 @@ def gradient(x, y, m, rho, kind, f, L, start, jj, pf, gx, gy):
         sy = 0.0
         for k in range(start[i], start[i + 1]):
             j = jj[k]
-            F = pf[k] * m[j] / rho[j] * (f[j] - f[i])
+            F = pf[k] * vol[j] * (f[j] - f[i])
             sx += (x[i] - x[j]) * F
             sy += (y[i] - y[j]) * F
         gx[i] = L[i, 0, 0] * sx + L[i, 0, 1] * sy
@@ -64,7 +68,7 @@ def gradient(x, y, m, rho, kind, f, L, start, jj, pf, gx, gy):
 
 
 @nb.njit(cache=True, parallel=True)
-def divergence(x, y, m, rho, kind, fu, fv, L, start, jj, pf, out):
+def divergence(x, y, vol, kind, fu, fv, L, start, jj, pf, out):
     """Renormalised SPH divergence of a vector field, sum_j V_j (u_j - u_i) . L_i grad_i W_ij,
     for the fluid particles (others get 0), over the pairs of neighbours.pair_list; exact for
     linear fields like `gradient`."""
@@ -80,7 +84,7 @@ def divergence(x, y, m, rho, kind, fu, fv, L, start, jj, pf, out):
             j = jj[k]
             dx = x[i] - x[j]
             dy = y[i] - y[j]
-            F = pf[k] * m[j] / rho[j]
+            F = pf[k] * vol[j]
             du = (fu[j] - fu[i]) * F
             dv = (fv[j] - fv[i]) * F
             s00 += du * dx

@@ -31,13 +31,13 @@ def make_shifting(kernel: str):
     K = kernel_id(kernel)
 
     @nb.njit(cache=True, parallel=True)
-    def shifting(x, y, u, v, m, rho, kind, surface, start, jj, pw, pf, h, dx0, coef, max_shift,
+    def shifting(x, y, u, v, vol, kind, surface, start, jj, pw, pf, h, dx0, coef, max_shift,
                  sx, sy, du, dv, near):
         """Shift (sx, sy) and velocity change (du, dv) of every fluid particle, over the pairs
         (start, jj, pw, pf) of neighbours.pair_list; near[i] = 1 for fluid particles on or
-        within 2h of a free-surface one (surface[j] = 1)."""
+        within 2h of a free-surface one (surface[j] = 1); vol = m / rho."""
         n = x.size
-        w0 = kernel_w(dx0, h, K)
+        inv_w0 = 1.0 / kernel_w(dx0, h, K)
         D = coef * h * h
         cap2 = max_shift * max_shift
         for i in nb.prange(n):
@@ -66,11 +66,11 @@ def make_shifting(kernel: str):
                 dy = y[i] - y[j]
                 if surface[j]:
                     close = True
-                F = pf[k] * m[j] / rho[j]
+                F = pf[k] * vol[j]
                 ma -= dx * dx * F
                 mb -= dx * dy * F
                 md -= dy * dy * F
-                q = pw[k] / w0
+                q = pw[k] * inv_w0
                 q2 = q * q
                 c = 1.0 + R_TENSILE * q2 * q2
                 cx += c * F * dx

@@ -147,14 +147,21 @@ def _fill_candidates(x, y, cell, cell_start, nx, ncell, r2max, start, jj, r2, wi
 @lru_cache(maxsize=None)
 def _make_kernel_values(K: int):
     @nb.njit(cache=True, parallel=True)
-    def kernel_values(h, w, f):
+    def kernel_values(h, w, f, r2max):
         """w = W(r), f = W'(r) / r from w = r^2 on entry, in one pass of its own: evaluated in
         the gather loop, the kernel cost 12 of its 26 ms at 95,000 particles on one thread,
-        against 3 ms here (docs/validation/isph_profile.md, session 26)."""
+        against 3 ms here (docs/validation/isph_profile.md, session 26). Pairs at r^2 >= r2max
+        (candidates beyond 2h) get w = f = 0 by pair_list's own test, which the kernel's
+        r / h >= 2 could miss by a rounding."""
         for k in nb.prange(w.size):
-            r = w[k] ** 0.5
-            w[k] = kernel_w(r, h, K)
-            f[k] = kernel_dwdr(r, h, K) / r if r > 0.0 else 0.0
+            r2 = w[k]
+            if r2 < r2max:
+                r = r2 ** 0.5
+                w[k] = kernel_w(r, h, K)
+                f[k] = kernel_dwdr(r, h, K) / r if r > 0.0 else 0.0
+            else:
+                w[k] = 0.0
+                f[k] = 0.0
 
     return kernel_values
 
@@ -244,7 +251,7 @@ def pair_list(x, y, cell, cell_start, grid: Grid, h: float, kernel: str,
     """
     buf = PairBuffer() if buf is None else buf
     start, jj, w, f = _candidates_into(x, y, cell, cell_start, grid, 2.0 * h, buf)
-    _make_kernel_values(kernel_id(kernel))(h, w, f)
+    _make_kernel_values(kernel_id(kernel))(h, w, f, 4.0 * h * h)
     return Pairs(start, jj, w, f)
 
 
@@ -270,6 +277,21 @@ def candidate_list(x, y, cell, cell_start, grid: Grid, h: float, skin: float,
     return Candidates(start, jj, float(skin))
 
 
+def candidate_pairs(x, y, cell, cell_start, grid: Grid, h: float, skin: float, kernel: str,
+                    buf: PairBuffer | None = None) -> tuple[Candidates, Pairs]:
+    """candidate_list, and over the same candidates the kernel values at (x, y), zero beyond
+    2h: a list that sums weighted by W or W'/r can take in place of pairs_within at (x, y),
+    with the same sums to the bit (its pairs within 2h are pairs_within's, in its order, and
+    the others add exact zeros). A test that any neighbour passes without a weight (a flag,
+    a maximum) must check r^2 < 4h^2 itself. Saves ISPH the list at x^n beside the
+    candidates: 20 of 280 ms a step at 139,000 particles on one thread
+    (docs/validation/isph_profile.md, session 35)."""
+    buf = PairBuffer() if buf is None else buf
+    start, jj, w, f = _candidates_into(x, y, cell, cell_start, grid, 2.0 * h + skin, buf)
+    _make_kernel_values(kernel_id(kernel))(h, w, f, 4.0 * h * h)
+    return Candidates(start, jj, float(skin)), Pairs(start, jj, w, f)
+
+
 def pairs_within(x, y, cand: Candidates, h: float, kernel: str,
                  buf: PairBuffer | None = None) -> Pairs:
     """The pairs within 2h at positions (x, y) among the candidates `cand`, with their kernel
@@ -286,5 +308,5 @@ def pairs_within(x, y, cand: Candidates, h: float, kernel: str,
     np.cumsum(count, out=start)
     jj, w, f = buf.arrays(int(start[-1]))
     _fill_within(x, y, cand.start, cand.j, r2max, start, jj, w)
-    _make_kernel_values(kernel_id(kernel))(h, w, f)
+    _make_kernel_values(kernel_id(kernel))(h, w, f, 4.0 * h * h)
     return Pairs(start, jj, w, f)

@@ -111,3 +111,40 @@ def test_particles_leaving_grid_go_to_overflow():
     out_ids = set(perm[outside == 1])
     assert out_ids == {1, 2}
     assert np.all(cell[outside == 1] == g.ncell)
+
+
+@pytest.mark.parametrize("kernel", ["quartic", "wendland"])
+def test_candidate_pairs_weigh_the_extra_candidates_zero(kernel):
+    """candidate_pairs: the candidate list with kernel values at the same positions. Its
+    entries within 2h are pairs_within's, in the same order and to the bit; the others carry
+    W = W'/r = 0, so a weighted sum over it equals the sum over pair_list to the bit."""
+    rng = np.random.default_rng(11)
+    n, h, dx = 3000, 0.013, 0.01
+    x = rng.uniform(0, 1, n)
+    y = rng.uniform(0, 0.6, n)
+    g = Grid.around(0, 1, 0, 0.6, 2 * h)
+    perm, cs, cell, _ = bin_particles(x, y, np.ones(n, bool), g.xmin, g.ymin, g.size,
+                                      g.nx, g.ny)
+    xs, ys = x[perm], y[perm]
+    from sphsim.neighbours import candidate_pairs
+    cand, cp = candidate_pairs(xs, ys, cell, cs, g, h, 0.2 * dx, kernel)
+    ref = pair_list(xs, ys, cell, cs, g, h, kernel)
+    assert cp.j.size > ref.j.size, "the skin should add candidates beyond 2h"
+    np.testing.assert_array_equal(cand.start, cp.start)
+    f = rng.normal(size=n)
+    for i in range(0, n, 7):
+        c = slice(cp.start[i], cp.start[i + 1])
+        r2 = (xs[i] - xs[cp.j[c]]) ** 2 + (ys[i] - ys[cp.j[c]]) ** 2
+        inside = r2 < 4 * h * h
+        s = slice(ref.start[i], ref.start[i + 1])
+        np.testing.assert_array_equal(cp.j[c][inside], ref.j[s])
+        np.testing.assert_array_equal(cp.w[c][inside], ref.w[s])
+        np.testing.assert_array_equal(cp.f[c][inside], ref.f[s])
+        assert np.all(cp.w[c][~inside] == 0.0) and np.all(cp.f[c][~inside] == 0.0)
+        a = 0.0
+        for k in range(s.start, s.stop):
+            a += ref.f[k] * f[ref.j[k]]
+        b = 0.0
+        for k in range(c.start, c.stop):
+            b += cp.f[k] * f[cp.j[k]]
+        assert a == b

@@ -2,8 +2,9 @@
 
 One step from level n (particles binned at x^n); every sum over neighbours runs over the pairs
 within 2h and their kernel values (neighbours.pair_list), found at x^n and again after
-shifting (both from one gather over the cells within 2h plus twice the largest shift:
-neighbours.candidate_list, pairs_within):
+shifting (both from one gather over the cells within 2h plus twice the largest shift: at x^n
+the candidates themselves with their kernel values, zero beyond 2h,
+neighbours.candidate_pairs; after shifting neighbours.pairs_within):
 1. free surface by the arc method (Dilts 2000; or the divergence / kernel-sum criteria);
 2. particle shifting (Lind et al. 2012), when enabled, with the velocity carried to the
    shifted positions;
@@ -59,7 +60,7 @@ import numpy as np
 from ..buffers import ArrayPool
 from ..damping import apply_layers
 from ..health import Diagnosis
-from ..neighbours import PairBuffer, candidate_list, pair_list, pairs_within
+from ..neighbours import PairBuffer, candidate_pairs, pair_list, pairs_within
 from ..motion import period_dt
 from ..particles import BOUNDARY, FLUID, LOST
 from ..terms.boundary_force import make_boundary_forces_renormalised
@@ -221,8 +222,8 @@ class ISPH:
         x, y, u, v, m, rho, kind = parts.x, parts.y, parts.u, parts.v, parts.m, parts.rho, parts.kind
         t0 = time.perf_counter()
         if self.shift is not None:  # both lists from one gather over the cells
-            cand = candidate_list(x, y, cell, cs, self.grid, h, self.skin, self.pair_bufs[2])
-            pr = pairs_within(x, y, cand, h, self.kernel, self.pair_bufs[0])
+            cand, pr = candidate_pairs(x, y, cell, cs, self.grid, h, self.skin, self.kernel,
+                                       self.pair_bufs[2])
         else:
             pr = pair_list(x, y, cell, cs, self.grid, h, self.kernel, self.pair_bufs[0])
         t0 = self._tick("neighbours", t0)

@@ -40,6 +40,7 @@ def make_shifting(kernel: str):
         inv_w0 = 1.0 / kernel_w(dx0, h, K)
         D = coef * h * h
         cap2 = max_shift * max_shift
+        r2max = 4.0 * h * h  # the pairs may be neighbours.candidate_pairs'
         for i in nb.prange(n):
             sx[i] = 0.0
             sy[i] = 0.0
@@ -64,7 +65,7 @@ def make_shifting(kernel: str):
                 j = jj[k]
                 dx = x[i] - x[j]
                 dy = y[i] - y[j]
-                if surface[j]:
+                if surface[j] and dx * dx + dy * dy < r2max:
                     close = True
                 F = pf[k] * vol[j]
                 ma -= dx * dx * F

@@ -57,7 +57,10 @@ def layer_reflection(omega: float, length: float, r_max: float, depth: float,
     for the SPH's particles: it tells which frequencies a layer returns. A layer of length
     L(omega) with r_max = 10 1/s at omega = 7 rad/s, deep water: about 1.5% at omega, 14% at
     0.75 omega, 54% at 0.5 omega (docs/validation/sway.md, session 29); the wave tank's layer
-    1.7%, the order of the K_r 0.006-0.010 measured there."""
+    1.7%, the order of the K_r 0.006-0.010 measured there. In deep water the damped equation
+    dissipates and |R| <= 1; in finite depth its n is complex and need not, and for strong
+    damping in a layer short against the wave |R| can come out above 1 (114% at 4.55 rad/s for
+    a 0.745 m layer in 0.6 m of water): there the estimate says only that most comes back."""
     from scipy.integrate import solve_ivp
     from .theory import wavenumber
 

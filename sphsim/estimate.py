@@ -171,7 +171,16 @@ def _notes(case, scene, so, limit) -> list:
         if waves and r > 0:
             from .damping import layer_reflection
             line += "; it returns about " + ", ".join(
-                f"{layer_reflection(w, length, r, case.fluid_depth, case.g):.1%} of a wave at {label}"
+                _returned(layer_reflection(w, length, r, case.fluid_depth, case.g), label)
                 for label, w in waves) + " (mild-slope estimate)"
         notes.append(line)
     return notes
+
+
+def _returned(share: float, label: str) -> str:
+    """A layer's estimated reflection in words; above 1 the estimate has left its model
+    (damping.layer_reflection) and says only that most of such a wave comes back."""
+    if share > 1.0:
+        return (f"most of a wave at {label} (the estimate, {share:.0%}, is past its model: "
+                "a layer short against that wave in water this shallow)")
+    return f"{share:.1%} of a wave at {label}"

@@ -66,3 +66,19 @@ def test_check_gives_each_layers_reflection_at_the_cases_frequencies():
     assert lines and all(f"returns about {want:.1%} of a wave at the wavemaker's omega" in n
                          for n in lines)
     assert estimate(case, with_notes=False).notes == []
+
+
+def test_an_estimate_past_its_model_is_not_printed_as_a_share():
+    """In 0.6 m of water the mild-slope estimate for the sway sizing's 0.745 m layer at the
+    ramp's 0.5 omega (omega' 1.3) comes out above 1, which no damping layer can return: check
+    says that most of such a wave comes back, not '114%'; in deep water the estimate stays a
+    share below 1."""
+    from sphsim.config import load_case
+    from sphsim.estimate import estimate
+    from tests.conftest import CASES
+    assert layer_reflection(4.55, 0.745, 10.0, 0.6) > 1.0
+    assert layer_reflection(4.55, 0.745, 10.0, 5.0) < 1.0
+    case = load_case(CASES / "sway_rectangle.yaml", ["sway.omega_prime=1.3", "solver.dx=0.02"])
+    lines = [n for n in estimate(case).notes if n.startswith("damping layer")]
+    assert lines and all("most of a wave at the ramp's 0.5 omega (the estimate, 11" in n
+                         and "% of a wave at omega" in n for n in lines)

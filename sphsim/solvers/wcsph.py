@@ -33,7 +33,8 @@ from ..terms.continuity import continuity_pair
 from ..terms.density_diffusion import (density_diffusion_molteni2009,
                                        hydrostatic_density_difference)
 from ..terms.eos import tait_pressure_into
-from ..terms.momentum import pressure_less_reference, pressure_pair, split_pressure
+from ..terms.momentum import (pressure_less_reference, pressure_over_rho2, pressure_pair,
+                              split_pressure)
 from ..terms.viscosity import viscosity_monaghan1992, viscosity_morris1997
 from ..terms.boundary_force import VISC_CODES, boundary_force
 from ..terms.wall_adami2012 import make_wall_pressure
@@ -75,8 +76,13 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
     @nb.njit(cache=True, parallel=True)
     def rates(x, y, u, v, rho, p, pq, m, kind, cell, cell_start, nx, h, c0, alpha, alpha_w, nu,
               delta, gx, gy, rho0, B, gamma, level, rg, onset, ax, ay, drho, fpx, fpy, fvx, fvy,
-              fdx, fdy):
+              fdx, fdy, vol, prq):
         n = x.size
+        # each particle's V = m / rho and pq / rho^2 once, not in each of its pairs (the same
+        # numbers: the same operations on the same operands)
+        for i in nb.prange(n):
+            vol[i] = m[i] / rho[i]
+            prq[i] = pressure_over_rho2(pq[i], rho[i])
         h2 = 4.0 * h * h
         eta2 = 0.01 * h * h
         hcoef = rho0 * rho0 / (gamma * B)
@@ -95,7 +101,7 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
             rho_i = rho[i]
             axi = gx
             ayi = gy
-            pr_i = pq[i] / (rho_i * rho_i)
+            pr_i = prq[i]
             if SPLIT:
                 ayi += split_pressure(y[i], level, rg, onset)[1] / rho_i
             dri = 0.0
@@ -114,9 +120,9 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
                     uij = u[i] - u[j]
                     vij = v[i] - v[j]
                     rho_j = rho[j]
-                    vol_j = m[j] / rho_j
+                    vol_j = vol[j]
                     dri += continuity_pair(rho_i, vol_j, uij, vij, gwx, gwy)
-                    s = pressure_pair(m[j], pr_i, pq[j], rho_j)
+                    s = pressure_pair(m[j], pr_i, prq[j])
                     if VISC == 1:
                         a_ij = alpha if kind[j] == FLUID else alpha_w
                         s += viscosity_monaghan1992(uij * dx + vij * dy, r2, eta2, h, a_ij, c0,
@@ -237,6 +243,7 @@ class WCSPH:
         self.onset = case.split_onset
         self.split = bool(ph.hydrostatic_split)
         self.pq = np.empty(0)
+        self._vol = self._prq = np.empty(0)
         has_boundary = bool(np.any(scene.particles.kind == BOUNDARY))
         self.wall_pressure = make_wall_pressure(so.kernel) if has_boundary else None
         self.wall_mirror = 1.0 if ph.wall_pressure_floor == "mirror" else 0.0
@@ -248,6 +255,12 @@ class WCSPH:
 
     def attach_motions(self, motions):
         self.motions = motions if motions else None
+
+    def _per_particle(self, n: int):
+        """Storage for the rates' per-particle V and p / rho^2, kept from step to step."""
+        if self._vol.size != n:
+            self._vol, self._prq = np.empty(n), np.empty(n)
+        return self._vol, self._prq
 
     def rebin(self, parts) -> np.ndarray:
         """Sort particles by cell; a particle that left the grid becomes LOST. Returns lost ids."""
@@ -274,7 +287,8 @@ class WCSPH:
                    self.cell, self.cell_start, self.grid.nx, self.h, self.c0, self.alpha,
                    self.alpha_wall, self.nu,
                    self.delta, self.gx, self.gy, self.rho0, self.B, self.gamma, self.level,
-                   self.rg, self.onset, parts.ax, parts.ay, parts.drho, *self.boundary_force.values())
+                   self.rg, self.onset, parts.ax, parts.ay, parts.drho, *self.boundary_force.values(),
+                   *self._per_particle(parts.n))
         t3 = time.perf_counter()
         self.timers["neighbours"] += t1 - t0
         self.timers["walls"] += t2 - t1

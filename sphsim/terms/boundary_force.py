@@ -21,7 +21,7 @@ import numba as nb
 
 from ..kernels import kernel_dwdr, kernel_id
 from ..particles import BOUNDARY, FLUID
-from .momentum import pressure_pair, still_water_pressure
+from .momentum import pressure_over_rho2, pressure_pair, still_water_pressure
 from .viscosity import viscosity_monaghan1992, viscosity_morris1997
 
 VISC_CODES = {"none": 0, "artificial": 1, "laminar": 2}
@@ -66,11 +66,12 @@ def boundary_force(K, VISC, RENORM, i, x, y, u, v, rho, p, m, kind, L, cell, cel
             else:
                 gx = dx * F
                 gy = dy * F
-            s = pressure_pair(m[j], pr_i, p[j], rho[j])
+            s = pressure_pair(m[j], pr_i, pressure_over_rho2(p[j], rho[j]))
             px += s * gx
             py += s * gy
-            sd = pressure_pair(m[j], prd_i, p[j] - still_water_pressure(y[j], level, rg),
-                               rho[j])
+            sd = pressure_pair(m[j], prd_i,
+                               pressure_over_rho2(p[j] - still_water_pressure(y[j], level, rg),
+                                                  rho[j]))
             dpx += sd * gx
             dpy += sd * gy
             uij = u[i] - u[j]

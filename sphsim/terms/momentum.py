@@ -7,9 +7,17 @@ import numba as nb
 
 
 @nb.njit(cache=True, inline="always")
-def pressure_pair(m_j, pr_i, p_j, rho_j):
-    """Scalar factor s such that the pair adds s * grad_i W_ij to the acceleration of i."""
-    return -m_j * (pr_i + p_j / (rho_j * rho_j))
+def pressure_pair(m_j, pr_i, pr_j):
+    """Scalar factor s such that the pair adds s * grad_i W_ij to the acceleration of i;
+    pr_i = p_i / rho_i^2 and pr_j as `pressure_over_rho2` gives them (a caller can take them
+    from an array made once a step: the same numbers as computed in the pair)."""
+    return -m_j * (pr_i + pr_j)
+
+
+@nb.njit(cache=True, inline="always")
+def pressure_over_rho2(p, rho):
+    """p / rho^2 of one particle, the factor of its pressure in pressure_pair."""
+    return p / (rho * rho)
 
 
 @nb.njit(cache=True, inline="always")

@@ -73,12 +73,14 @@ def _bins_inside(a, b):
     mask the circle is covered for certain; otherwise the exact test decides. The sectors
     k0 .. k1 - 1 form a run of set bits rotated to k0, built without a loop."""
     two_pi = 2.0 * math.pi
-    step = two_pi / NBINS
+    per_rad = NBINS / two_pi
     # a lies in (-2 pi, 2 pi) (theta - half, |theta| <= pi, 0 < half < pi / 2): one add
-    # instead of a % two_pi, whose fmod cost more than the rest of this test together
+    # instead of a % two_pi, whose fmod cost more than the rest of this test together. Products
+    # where the exact test would divide: this mask only has to be conservative, and a rounding
+    # of 1e-16 is far inside the margins (1e-12 here, ARC_MARGIN on each arc)
     am = a + two_pi if a < 0.0 else a
-    k0 = int(math.ceil(am / step - 1e-12))
-    k1 = int(math.floor((am + (b - a)) / step + 1e-12))
+    k0 = int(math.ceil(am * per_rad - 1e-12))
+    k1 = int(math.floor((am + (b - a)) * per_rad + 1e-12))
     count = k1 - k0
     if count <= 0:
         return np.uint64(0)
@@ -158,6 +160,7 @@ def make_free_surface(kernel: str):
         n = x.size
         reach2 = min(4.0 * radius * radius, 4.0 * h * h)
         w_self = kernel_w(0.0, h, K)
+        inv_2r = 0.5 / radius  # the mask's own tolerance covers the rounding (_bins_inside)
         for i in nb.prange(n):
             arc[i] = 0
             div[i] = 0.0
@@ -187,7 +190,7 @@ def make_free_surface(kernel: str):
                         mask = FULL_MASK
                     else:
                         theta = _fast_atan2(-dy, -dx)
-                        half = _fast_acos(r2 ** 0.5 / (2.0 * radius)) - ARC_MARGIN
+                        half = _fast_acos(r2 ** 0.5 * inv_2r) - ARC_MARGIN
                         if half > 0.0:
                             mask |= _bins_inside(theta - half, theta + half)
             if mask != FULL_MASK:

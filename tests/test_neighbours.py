@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from sphsim.kernels import dwdr_quartic, w_quartic
-from sphsim.neighbours import (Grid, PairBuffer, bin_particles, candidate_list, pair_list,
-                               pairs_within)
+from sphsim.neighbours import (Grid, PairBuffer, bin_particles, candidate_list, candidate_pairs,
+                               pair_list, pairs_within)
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
@@ -71,6 +71,17 @@ def test_pair_list_into_a_reused_buffer():
             assert np.diff(into.start).max() >= cluster - 1
 
 
+def _binned_at_random(rng, n, h):
+    """n particles uniform over 1 x 0.6 m, sorted by the cells of size 2h: x, y, cell,
+    cell_start, grid."""
+    x = rng.uniform(0, 1, n)
+    y = rng.uniform(0, 0.6, n)
+    g = Grid.around(0, 1, 0, 0.6, 2 * h)
+    perm, cs, cell, _ = bin_particles(x, y, np.ones(n, bool), g.xmin, g.ymin, g.size,
+                                      g.nx, g.ny)
+    return x[perm], y[perm], cell, cs, g
+
+
 @pytest.mark.parametrize("kernel", ["quartic", "wendland"])
 def test_pairs_within_candidates_equal_pair_list_after_small_moves(kernel):
     """The pairs taken from a candidate list with a skin, after every particle has moved by at
@@ -80,12 +91,7 @@ def test_pairs_within_candidates_equal_pair_list_after_small_moves(kernel):
     comparison can fail."""
     rng = np.random.default_rng(7)
     n, h, dx = 2000, 0.013, 0.01
-    x = rng.uniform(0, 1, n)
-    y = rng.uniform(0, 0.6, n)
-    g = Grid.around(0, 1, 0, 0.6, 2 * h)
-    perm, cs, cell, _ = bin_particles(x, y, np.ones(n, bool), g.xmin, g.ymin, g.size,
-                                      g.nx, g.ny)
-    xs, ys = x[perm], y[perm]
+    xs, ys, cell, cs, g = _binned_at_random(rng, n, h)
     skin = 0.2 * dx
     cand = candidate_list(xs, ys, cell, cs, g, h, skin, PairBuffer())
     for a, b in zip(pair_list(xs, ys, cell, cs, g, h, kernel), pairs_within(xs, ys, cand, h,
@@ -120,13 +126,7 @@ def test_candidate_pairs_weigh_the_extra_candidates_zero(kernel):
     W = W'/r = 0, so a weighted sum over it equals the sum over pair_list to the bit."""
     rng = np.random.default_rng(11)
     n, h, dx = 3000, 0.013, 0.01
-    x = rng.uniform(0, 1, n)
-    y = rng.uniform(0, 0.6, n)
-    g = Grid.around(0, 1, 0, 0.6, 2 * h)
-    perm, cs, cell, _ = bin_particles(x, y, np.ones(n, bool), g.xmin, g.ymin, g.size,
-                                      g.nx, g.ny)
-    xs, ys = x[perm], y[perm]
-    from sphsim.neighbours import candidate_pairs
+    xs, ys, cell, cs, g = _binned_at_random(rng, n, h)
     cand, cp = candidate_pairs(xs, ys, cell, cs, g, h, 0.2 * dx, kernel)
     ref = pair_list(xs, ys, cell, cs, g, h, kernel)
     assert cp.j.size > ref.j.size, "the skin should add candidates beyond 2h"

@@ -65,7 +65,14 @@ def parse_vary(specs: list[str]) -> list[tuple[str, list]]:
 
 
 def _fmt(v) -> str:
-    return f"{v:g}" if isinstance(v, float) else str(v)
+    """A value as it goes into an override, a result's name and the table: the short form
+    (`:g`) where it reads back as the same number, else every digit, so that two values of
+    a sweep never become one case (`:g` alone kept six digits: 0.0050929582 and 0.0050929587
+    both ran as 0.00509296, into one file)."""
+    if not isinstance(v, float):
+        return str(v)
+    short = f"{v:g}"
+    return short if float(short) == v else repr(v)
 
 
 def grid(varies, zipped: bool = False) -> list[dict]:
@@ -94,8 +101,13 @@ def plan(case_path, varies, sets, outdir, zipped: bool = False) -> list[dict]:
 
     outdir = Path(outdir)
     pts = []
+    seen = {}
     for point in grid(varies, zipped):
         name = point_name(point)
+        if name in seen:
+            raise CaseError(f"sweep points {seen[name]} and {point} would write the same result "
+                            f"{name}.nc: give values that differ in their name", source="--vary")
+        seen[name] = point
         out = outdir / f"{name}.nc"
         overrides = list(sets) + [f"{k}={_fmt(v)}" for k, v in point.items()]
         overrides.append(f"output.path={out}")

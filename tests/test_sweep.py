@@ -36,6 +36,22 @@ def test_vary_parsing_and_grid():
             parse_vary(bad)
 
 
+def test_swept_values_keep_every_digit_and_never_share_a_result(tmp_path):
+    """Values that differ past the sixth digit stay apart: each point's case gets its own
+    value exactly and its own result file (they once both ran as 0.00509296 into one file);
+    short values keep their short names; two points that would write one file are refused."""
+    from sphsim.sweep import plan
+    amps = [0.005092958178940651, 0.005092958688236469]
+    case = CASES / "sway_rectangle.yaml"
+    pts = plan(case, [("sway.amplitude", amps)], ["solver.dx=0.04"], tmp_path)
+    assert [p["case"].sway.amplitude for p in pts] == amps
+    assert len({p["path"] for p in pts}) == 2
+    assert point_name({"sway.omega_prime": 1.0, "solver.dx": 0.0025}) == (
+        "sway.omega_prime=1,solver.dx=0.0025")
+    with pytest.raises(CaseError, match="same result"):
+        plan(case, [("sway.omega_prime", [1.0, 1.0])], ["solver.dx=0.04"], tmp_path)
+
+
 def test_zipped_vary_pairs_the_lists_point_by_point(tmp_path):
     v = parse_vary(["sway.omega_prime=0.5,1.0,1.5", "solver.dx=0.01,0.005,0.0025"])
     pts = grid(v, zipped=True)

@@ -72,7 +72,7 @@ def _fmt(v) -> str:
     if not isinstance(v, float):
         return str(v)
     short = f"{v:g}"
-    return short if float(short) == v else repr(v)
+    return short if float(short) == v else repr(float(v))  # numpy's float64 repr names its type
 
 
 def grid(varies, zipped: bool = False) -> list[dict]:

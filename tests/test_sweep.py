@@ -50,6 +50,9 @@ def test_swept_values_keep_every_digit_and_never_share_a_result(tmp_path):
         "sway.omega_prime=1,solver.dx=0.0025")
     with pytest.raises(CaseError, match="same result"):
         plan(case, [("sway.omega_prime", [1.0, 1.0])], ["solver.dx=0.04"], tmp_path)
+    from sphsim.sweep import _fmt
+    assert _fmt(np.float64(0.14363208845849418)) == "0.14363208845849418"  # the tables' values
+    assert _fmt(np.float64(0.5)) == "0.5" and _fmt(3) == "3"
 
 
 def test_zipped_vary_pairs_the_lists_point_by_point(tmp_path):

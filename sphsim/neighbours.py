@@ -115,9 +115,8 @@ def _count_pairs(x, y, cell, cell_start, nx, ncell, r2max, count):
 
 
 @nb.njit(cache=True, parallel=True)
-def _fill_candidates(x, y, cell, cell_start, nx, ncell, r2max, start, jj, r2, with_r2):
-    """The j (and, with `with_r2`, the squared distance) of each pair within sqrt(r2max), in
-    the gather order, written straight into i's slots start[i]:start[i + 1] of the output:
+def _fill_candidates(x, y, cell, cell_start, nx, ncell, r2max, start, jj, r2):
+    """The j and the squared distance of each pair within sqrt(r2max), in the gather order, written straight into i's slots start[i]:start[i + 1] of the output:
     every candidate is written at the next free slot and the slot taken only when the pair is
     in range (no unpredictable branch: session 17), the write guarded by the slot count, which
     the test of _count_pairs fixes. 31 -> 22 ms on 139,000 particles on one thread, against
@@ -139,8 +138,7 @@ def _fill_candidates(x, y, cell, cell_start, nx, ncell, r2max, start, jj, r2, wi
                 d2 = dx * dx + dy * dy
                 if k < e:
                     jj[k] = j
-                    if with_r2:
-                        r2[k] = d2
+                    r2[k] = d2
                 k += (d2 < r2max) & (j != i)
 
 
@@ -213,28 +211,25 @@ class PairBuffer:
             self.start = np.empty(n + 1, np.int64)
         return self.count, self.start
 
-    def arrays(self, m: int, kernel: bool = True):
-        """j, w and f of m pairs (f None when not `kernel`: a candidate list has none)."""
+    def arrays(self, m: int):
+        """j, w and f of m pairs."""
         if self.j is None or self.j.size < m:
             cap = m + m // 8 + 64
-            self.j, self.w = np.empty(cap, np.int32), np.empty(cap)
-            self.f = None
-        if kernel and (self.f is None or self.f.size < self.j.size):
-            self.f = np.empty(self.j.size)
-        return self.j[:m], self.w[:m], (self.f[:m] if kernel else None)
+            self.j, self.w, self.f = np.empty(cap, np.int32), np.empty(cap), np.empty(cap)
+        return self.j[:m], self.w[:m], self.f[:m]
 
 
-def _candidates_into(x, y, cell, cell_start, grid: Grid, radius: float, buf, kernel=True):
+def _candidates_into(x, y, cell, cell_start, grid: Grid, radius: float, buf):
     """Fill buf with the j and r^2 of the pairs within `radius` (CSR by particle); returns
-    (start, j, r2, f), f the storage for W'/r (None when not `kernel`)."""
+    (start, j, r2, f), f the storage for W'/r."""
     n = x.size
     count, start = buf.take(n)
     count[0] = 0
     _count_pairs(x, y, cell, cell_start, grid.nx, grid.ncell, radius * radius, count)
     np.cumsum(count, out=start)
-    jj, r2, f = buf.arrays(int(start[-1]), kernel)
+    jj, r2, f = buf.arrays(int(start[-1]))
     _fill_candidates(x, y, cell, cell_start, grid.nx, grid.ncell, radius * radius, start, jj,
-                     r2, kernel)
+                     r2)
     return start, jj, r2, f
 
 
@@ -266,21 +261,12 @@ class Candidates(NamedTuple):
     skin: float
 
 
-def candidate_list(x, y, cell, cell_start, grid: Grid, h: float, skin: float,
-                   buf: PairBuffer | None = None) -> Candidates:
-    """The candidates of `pairs_within` for moves of at most skin / 2 from (x, y), from the
-    3 x 3 cells around each particle (the cells of pair_list, so that the pairs taken from them
-    are those pair_list would find, in its order)."""
-    buf = PairBuffer() if buf is None else buf
-    start, jj, _, _ = _candidates_into(x, y, cell, cell_start, grid, 2.0 * h + skin, buf,
-                                       kernel=False)
-    return Candidates(start, jj, float(skin))
-
-
 def candidate_pairs(x, y, cell, cell_start, grid: Grid, h: float, skin: float, kernel: str,
                     buf: PairBuffer | None = None) -> tuple[Candidates, Pairs]:
-    """candidate_list, and over the same candidates the kernel values at (x, y), zero beyond
-    2h: a list that sums weighted by W or W'/r can take in place of pairs_within at (x, y),
+    """The candidates of `pairs_within` for moves of at most skin / 2 from (x, y), from the
+    3 x 3 cells around each particle (the cells of pair_list, so that the pairs taken from them
+    are those pair_list would find, in its order), and over the same candidates the kernel
+    values at (x, y), zero beyond 2h: a list that sums weighted by W or W'/r can take in place of pairs_within at (x, y),
     with the same sums to the bit (its pairs within 2h are pairs_within's, in its order, and
     the others add exact zeros). A test that any neighbour passes without a weight (a flag,
     a maximum) must check r^2 < 4h^2 itself. Saves ISPH the list at x^n beside the

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from sphsim.kernels import dwdr_quartic, w_quartic
-from sphsim.neighbours import (Grid, PairBuffer, bin_particles, candidate_list, candidate_pairs,
-                               pair_list, pairs_within)
+from sphsim.neighbours import (Grid, PairBuffer, bin_particles, candidate_pairs, pair_list,
+                               pairs_within)
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
@@ -93,7 +93,7 @@ def test_pairs_within_candidates_equal_pair_list_after_small_moves(kernel):
     n, h, dx = 2000, 0.013, 0.01
     xs, ys, cell, cs, g = _binned_at_random(rng, n, h)
     skin = 0.2 * dx
-    cand = candidate_list(xs, ys, cell, cs, g, h, skin, PairBuffer())
+    cand = candidate_pairs(xs, ys, cell, cs, g, h, skin, kernel, PairBuffer())[0]
     for a, b in zip(pair_list(xs, ys, cell, cs, g, h, kernel), pairs_within(xs, ys, cand, h,
                                                                             kernel)):
         np.testing.assert_array_equal(a, b)

@@ -296,3 +296,25 @@ def pairs_within(x, y, cand: Candidates, h: float, kernel: str,
     _fill_within(x, y, cand.start, cand.j, r2max, start, jj, w)
     _make_kernel_values(kernel_id(kernel))(h, w, f, 4.0 * h * h)
     return Pairs(start, jj, w, f)
+
+
+@nb.njit(cache=True)
+def row_strips(cell_start, nx, ny, nstrip):
+    """Bounds of up to `nstrip` strips of consecutive cell rows with about equal numbers of
+    particles, every strip at least one row: strip s is rows bounds[s]:bounds[s + 1] of the
+    interior rows 1 .. ny - 2. A pair loop that visits each pair once from its lower cell
+    (the rest of i's row to the right, the row above) writes only into its strip's rows and
+    the first row of the next strip, so the even strips can run in parallel, then the odd
+    ones. The bounds depend on the particles alone, not on the thread count, so the sums are
+    the same on any number of threads."""
+    base = cell_start[nx]
+    total = cell_start[(ny - 1) * nx] - base
+    bounds = np.empty(nstrip + 1, np.int64)
+    bounds[0] = 1
+    k = 1
+    for r in range(1, ny - 2):
+        if k < nstrip and (cell_start[(r + 1) * nx] - base) * nstrip >= k * total:
+            bounds[k] = r + 1
+            k += 1
+    bounds[k] = ny - 1
+    return bounds[: k + 1]

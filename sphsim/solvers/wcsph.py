@@ -13,7 +13,8 @@ keep the odd and even levels from decoupling. (Kicking v and rho from the same l
 velocity-Verlet step would, is forward Euler for the acoustic pair and grows without bound.)
 
 The pair loop is built once per option set by `make_rates`; switched-off terms are compiled
-out (the options are closure constants, folded by numba), so they cost nothing.
+out (the options are closure constants, folded by numba), so they cost nothing. It visits each
+pair once and gives both particles their parts (`make_rates`).
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ import numpy as np
 
 from ..damping import apply_layers
 from ..kernels import kernel_dwdr, kernel_id
-from ..neighbours import bin_particles
+from ..neighbours import bin_particles, row_strips
 from ..motion import period_dt
 from ..particles import BOUNDARY, FLUID, LOST
 from ..terms.continuity import continuity_pair
@@ -34,12 +35,13 @@ from ..terms.density_diffusion import (density_diffusion_molteni2009,
                                        hydrostatic_density_difference)
 from ..terms.eos import tait_pressure_into
 from ..terms.momentum import (pressure_less_reference, pressure_over_rho2, pressure_pair,
-                              split_pressure)
+                              split_pressure, still_water_pressure)
 from ..terms.viscosity import viscosity_monaghan1992, viscosity_morris1997
-from ..terms.boundary_force import VISC_CODES, boundary_force
+from ..terms.boundary_force import VISC_CODES
 from ..terms.wall_adami2012 import make_wall_pressure
 
 EULER_EVERY = 40
+STRIPS = 32  # row strips of the pair loop (neighbours.row_strips)
 
 
 @lru_cache(maxsize=None)
@@ -63,9 +65,18 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
     b' fell to 0.12 (potential 0.86); with d0 = 4h it is 0.775, against 0.665 without the split
     (omega' = 1, dx = 0.02 m; docs/validation/sway.md).
 
-    With `forces`, boundary particles gather the same pair terms from their fluid neighbours,
-    so the force on a boundary particle w, m_w sum_f (...) grad_w W_wf, is exactly minus the
-    sum of the forces it exerts on the fluid (pressure and viscous parts kept apart)."""
+    Each pair is visited once, from the particle of the lower cell (the rest of i's cell row
+    to the right and the three cells above), and gives both particles their parts: half the
+    distance tests and kernel evaluations of a gather over the 3 x 3 cells, the same sums to
+    round-off (tests/test_wcsph_rates.py against a brute-force gather). The rows are cut into
+    strips (neighbours.row_strips) run even ones in parallel, then odd ones, so no two threads
+    write the same particle. Same process, dam break at dx = 0.01 m: the loop 13.9 -> 8.7 ms
+    on one thread, 7.5 -> 4.3 ms on two (medians of four); the whole step 1.43-1.46x faster
+    (session 36).
+
+    With `forces`, a pair of a boundary and a fluid particle also gives the boundary particle
+    w its force m_w m_f (...) grad_w W_wf, exactly minus what the pair gives the fluid
+    (pressure and viscous parts apart; the pressure from p itself, not p - p_r)."""
     K = kernel_id(kernel)
     VISC = VISC_CODES[viscosity]
     DIFF = bool(diffusion)
@@ -74,75 +85,162 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
     SPLIT = bool(split)
 
     @nb.njit(cache=True, parallel=True)
-    def rates(x, y, u, v, rho, p, pq, m, kind, cell, cell_start, nx, h, c0, alpha, alpha_w, nu,
-              delta, gx, gy, rho0, B, gamma, level, rg, onset, ax, ay, drho, fpx, fpy, fvx, fvy,
-              fdx, fdy, vol, prq):
+    def rates(x, y, u, v, rho, p, pq, m, kind, cell, cell_start, nx, ny, h, c0, alpha, alpha_w,
+              nu, delta, gx, gy, rho0, B, gamma, level, rg, onset, ax, ay, drho, fpx, fpy, fvx,
+              fvy, fdx, fdy, vol, prq, prp, prd):
         n = x.size
-        # each particle's V = m / rho and pq / rho^2 once, not in each of its pairs (the same
-        # numbers: the same operations on the same operands)
+        # per particle once, not in each pair: V = m / rho, the p / rho^2 of the pair terms
+        # (of p - p_r with the split), of p itself and of p - p_h for the body forces
         for i in nb.prange(n):
             vol[i] = m[i] / rho[i]
             prq[i] = pressure_over_rho2(pq[i], rho[i])
+            if FORCES:
+                if SPLIT:
+                    prp[i] = pressure_over_rho2(p[i], rho[i])
+                prd[i] = pressure_over_rho2(p[i] - still_water_pressure(y[i], level, rg),
+                                            rho[i])
+                fpx[i] = 0.0
+                fpy[i] = 0.0
+                fvx[i] = 0.0
+                fvy[i] = 0.0
+                fdx[i] = 0.0
+                fdy[i] = 0.0
+            drho[i] = 0.0
+            if kind[i] == FLUID:
+                ax[i] = gx
+                ay[i] = gy
+                if SPLIT:
+                    ay[i] += split_pressure(y[i], level, rg, onset)[1] / rho[i]
+            else:
+                ax[i] = 0.0
+                ay[i] = 0.0
+        prb = prp if SPLIT else prq
         h2 = 4.0 * h * h
         eta2 = 0.01 * h * h
         hcoef = rho0 * rho0 / (gamma * B)
-        no_L = np.empty((1, 2, 2))  # plain pair forces: L is not read
-        for i in nb.prange(n):
-            if kind[i] != FLUID:
-                ax[i] = 0.0
-                ay[i] = 0.0
-                drho[i] = 0.0
-                if FORCES and kind[i] == BOUNDARY:
-                    boundary_force(K, VISC, False, i, x, y, u, v, rho, p, m, kind, no_L, cell,
-                                   cell_start, nx, h, h2, eta2, c0, alpha_w, nu, level, rg, fpx,
-                                   fpy, fvx, fvy, fdx, fdy)
-                continue
-            c = cell[i]
-            rho_i = rho[i]
-            axi = gx
-            ayi = gy
-            pr_i = prq[i]
-            if SPLIT:
-                ayi += split_pressure(y[i], level, rg, onset)[1] / rho_i
-            dri = 0.0
-            for dyc in range(-1, 2):
-                row = c + dyc * nx
-                for j in range(cell_start[row - 1], cell_start[row + 2]):
-                    dx = x[i] - x[j]
-                    dy = y[i] - y[j]
-                    r2 = dx * dx + dy * dy
-                    if r2 >= h2 or j == i:
-                        continue
-                    r = r2 ** 0.5
-                    F = kernel_dwdr(r, h, K) / r
-                    gwx = dx * F
-                    gwy = dy * F
-                    uij = u[i] - u[j]
-                    vij = v[i] - v[j]
-                    rho_j = rho[j]
-                    vol_j = vol[j]
-                    dri += continuity_pair(rho_i, vol_j, uij, vij, gwx, gwy)
-                    s = pressure_pair(m[j], pr_i, prq[j])
-                    if VISC == 1:
-                        a_ij = alpha if kind[j] == FLUID else alpha_w
-                        s += viscosity_monaghan1992(uij * dx + vij * dy, r2, eta2, h, a_ij, c0,
-                                                    rho_i, rho_j, m[j])
-                    axi += s * gwx
-                    ayi += s * gwy
-                    if VISC == 2:
-                        q = viscosity_morris1997(r2 * F, r2, eta2, nu, rho_i, rho_j, m[j])
-                        axi += q * uij
-                        ayi += q * vij
-                    if DIFF:
-                        if kind[j] == FLUID:
-                            dh = 0.0
-                            if HYDRO:
-                                dh = hydrostatic_density_difference(dx, dy, gx, gy, hcoef)
-                            dri += density_diffusion_molteni2009(rho_i, rho_j, dh, r2 * F, r2,
-                                                                 eta2, delta, h, c0, vol_j)
-            ax[i] = axi
-            ay[i] = ayi
-            drho[i] = dri
+        bounds = row_strips(cell_start, nx, ny, STRIPS)
+        ns = bounds.size - 1
+        for colour in range(2):
+            for k in nb.prange((ns - colour + 1) // 2):
+                s = 2 * k + colour
+                for i in range(cell_start[bounds[s] * nx], cell_start[bounds[s + 1] * nx]):
+                    c = cell[i]
+                    fi = kind[i] == FLUID
+                    xi = x[i]
+                    yi = y[i]
+                    ui = u[i]
+                    vi = v[i]
+                    m_i = m[i]
+                    rho_i = rho[i]
+                    vol_i = vol[i]
+                    pr_i = prq[i]
+                    axi = 0.0
+                    ayi = 0.0
+                    dri = 0.0
+                    bpx = 0.0
+                    bpy = 0.0
+                    bvx = 0.0
+                    bvy = 0.0
+                    bdx = 0.0
+                    bdy = 0.0
+                    for half in range(2):
+                        if half == 0:  # the rest of i's cell and the cell to its right
+                            j0 = i + 1
+                            j1 = cell_start[c + 2]
+                        else:  # the three cells of the row above
+                            j0 = cell_start[c + nx - 1]
+                            j1 = cell_start[c + nx + 2]
+                        for j in range(j0, j1):
+                            fj = kind[j] == FLUID
+                            if not (fi or fj):
+                                continue
+                            dx = xi - x[j]
+                            dy = yi - y[j]
+                            r2 = dx * dx + dy * dy
+                            if r2 >= h2:
+                                continue
+                            r = r2 ** 0.5
+                            F = kernel_dwdr(r, h, K) / r
+                            gwx = dx * F
+                            gwy = dy * F
+                            uij = ui - u[j]
+                            vij = vi - v[j]
+                            rho_j = rho[j]
+                            m_j = m[j]
+                            # per unit mass of the other particle: i gains m_j * t grad_i W,
+                            # j gains -m_i * t grad_i W (grad_j W_ji = -grad_i W_ij)
+                            sp = pressure_pair(1.0, pr_i, prq[j])
+                            sv = 0.0
+                            if VISC == 1:
+                                a_ij = alpha if fi and fj else alpha_w
+                                sv = viscosity_monaghan1992(uij * dx + vij * dy, r2, eta2, h,
+                                                            a_ij, c0, rho_i, rho_j, 1.0)
+                            s = sp + sv
+                            if VISC == 2:
+                                q = viscosity_morris1997(r2 * F, r2, eta2, nu, rho_i, rho_j, 1.0)
+                            dd = 0.0
+                            if DIFF and fi and fj:
+                                dh = 0.0
+                                if HYDRO:
+                                    dh = hydrostatic_density_difference(dx, dy, gx, gy, hcoef)
+                                dd = density_diffusion_molteni2009(rho_i, rho_j, dh, r2 * F,
+                                                                   r2, eta2, delta, h, c0, 1.0)
+                            if fi:
+                                axi += m_j * s * gwx
+                                ayi += m_j * s * gwy
+                                if VISC == 2:
+                                    axi += m_j * q * uij
+                                    ayi += m_j * q * vij
+                                dri += continuity_pair(rho_i, vol[j], uij, vij, gwx, gwy)
+                                dri += dd * vol[j]
+                            if fj:
+                                ax[j] -= m_i * s * gwx
+                                ay[j] -= m_i * s * gwy
+                                if VISC == 2:
+                                    ax[j] -= m_i * q * uij
+                                    ay[j] -= m_i * q * vij
+                                drho[j] += continuity_pair(rho_j, vol_i, uij, vij, gwx, gwy)
+                                drho[j] -= dd * vol_i
+                            if FORCES and not (fi and fj):
+                                # force of the fluid particle on the boundary one, m_b m_f t
+                                # grad_b W; pressure from p (not p - p_r), dynamic from p - p_h
+                                mm = m_i * m_j
+                                tp = mm * pressure_pair(1.0, prb[i], prb[j])
+                                td = mm * pressure_pair(1.0, prd[i], prd[j])
+                                tv = mm * sv
+                                if VISC == 2:
+                                    tq = mm * q
+                                if fj:  # i the boundary particle, grad_i W = (gwx, gwy)
+                                    bpx += tp * gwx
+                                    bpy += tp * gwy
+                                    bdx += td * gwx
+                                    bdy += td * gwy
+                                    bvx += tv * gwx
+                                    bvy += tv * gwy
+                                    if VISC == 2:
+                                        bvx += tq * uij
+                                        bvy += tq * vij
+                                else:  # j the boundary particle, grad_j W = -(gwx, gwy)
+                                    fpx[j] -= tp * gwx
+                                    fpy[j] -= tp * gwy
+                                    fdx[j] -= td * gwx
+                                    fdy[j] -= td * gwy
+                                    fvx[j] -= tv * gwx
+                                    fvy[j] -= tv * gwy
+                                    if VISC == 2:
+                                        fvx[j] -= tq * uij
+                                        fvy[j] -= tq * vij
+                    if fi:
+                        ax[i] += axi
+                        ay[i] += ayi
+                        drho[i] += dri
+                    elif FORCES:
+                        fpx[i] += bpx
+                        fpy[i] += bpy
+                        fvx[i] += bvx
+                        fvy[i] += bvy
+                        fdx[i] += bdx
+                        fdy[i] += bdy
 
     return rates
 
@@ -243,7 +341,7 @@ class WCSPH:
         self.onset = case.split_onset
         self.split = bool(ph.hydrostatic_split)
         self.pq = np.empty(0)
-        self._vol = self._prq = np.empty(0)
+        self._per = (np.empty(0),)
         has_boundary = bool(np.any(scene.particles.kind == BOUNDARY))
         self.wall_pressure = make_wall_pressure(so.kernel) if has_boundary else None
         self.wall_mirror = 1.0 if ph.wall_pressure_floor == "mirror" else 0.0
@@ -257,10 +355,13 @@ class WCSPH:
         self.motions = motions if motions else None
 
     def _per_particle(self, n: int):
-        """Storage for the rates' per-particle V and p / rho^2, kept from step to step."""
-        if self._vol.size != n:
-            self._vol, self._prq = np.empty(n), np.empty(n)
-        return self._vol, self._prq
+        """Storage for the rates' per-particle V and p / rho^2 (of the pair terms, of p and
+        of p - p_h for the body forces), kept from step to step."""
+        if self._per[0].size != n:
+            nf = n if self.forces else 1
+            self._per = (np.empty(n), np.empty(n), np.empty(nf if self.split else 1),
+                         np.empty(nf))
+        return self._per
 
     def rebin(self, parts) -> np.ndarray:
         """Sort particles by cell; a particle that left the grid becomes LOST. Returns lost ids."""
@@ -284,7 +385,7 @@ class WCSPH:
             self.pq = pq
             pressure_less_reference(parts.y, parts.p, self.level, self.rg, self.onset, pq)
         self.rates(parts.x, parts.y, parts.u, parts.v, parts.rho, parts.p, pq, parts.m, parts.kind,
-                   self.cell, self.cell_start, self.grid.nx, self.h, self.c0, self.alpha,
+                   self.cell, self.cell_start, self.grid.nx, self.grid.ny, self.h, self.c0, self.alpha,
                    self.alpha_wall, self.nu,
                    self.delta, self.gx, self.gy, self.rho0, self.B, self.gamma, self.level,
                    self.rg, self.onset, parts.ax, parts.ay, parts.drho, *self.boundary_force.values(),

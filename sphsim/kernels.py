@@ -38,6 +38,16 @@ def dwdr_quartic(r, h):
 
 
 @nb.njit(cache=True, inline="always")
+def f_quartic(r, h):
+    """dW/dr / r, as the pair loops use it (grad_i W_ij = x_ij W'(r) / r), without the
+    division by r: finite at r = 0, where the gradient x_ij f is zero."""
+    R = r / h
+    if R >= 2.0:
+        return 0.0
+    return 15.0 / (7.0 * math.pi * h**4) * (-9.0 / 4.0 + 19.0 / 8.0 * R - 5.0 / 8.0 * R * R)
+
+
+@nb.njit(cache=True, inline="always")
 def w_wendland(r, h):
     R = r / h
     if R >= 2.0:
@@ -53,6 +63,16 @@ def dwdr_wendland(r, h):
         return 0.0
     a = 1.0 - 0.5 * R
     return 7.0 / (4.0 * math.pi * h**3) * (-5.0 * R) * a**3
+
+
+@nb.njit(cache=True, inline="always")
+def f_wendland(r, h):
+    """dW/dr / r (see f_quartic)."""
+    R = r / h
+    if R >= 2.0:
+        return 0.0
+    a = 1.0 - 0.5 * R
+    return 7.0 / (4.0 * math.pi * h**4) * (-5.0) * a**3
 
 
 KERNELS = {
@@ -78,6 +98,15 @@ def kernel_dwdr(r, h, k):
     if k == 0:
         return dwdr_quartic(r, h)
     return dwdr_wendland(r, h)
+
+
+@nb.njit(cache=True, inline="always")
+def kernel_f(r, h, k):
+    """dW/dr / r of kernel number k (KERNEL_IDS): one division fewer a pair than
+    kernel_dwdr(r) / r, and 0 * finite instead of 0 / 0 for coincident particles."""
+    if k == 0:
+        return f_quartic(r, h)
+    return f_wendland(r, h)
 
 
 def kernel_id(name: str) -> int:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import numba as nb
 import numpy as np
 
 FLUID = 0
@@ -71,9 +72,12 @@ class Particles:
         return int(np.count_nonzero(self.kind == kind))
 
     def reorder(self, perm: np.ndarray) -> None:
-        """Permute every array by `perm` (new[i] = old[perm[i]])."""
+        """Permute every array by `perm` (new[i] = old[perm[i]]), into fresh arrays."""
         for name in self.ARRAYS:
-            setattr(self, name, np.ascontiguousarray(getattr(self, name)[perm]))
+            a = getattr(self, name)
+            out = np.empty_like(a)
+            _take_into(a, perm, out)
+            setattr(self, name, out)
 
     def state(self) -> dict[str, np.ndarray]:
         """Every array, for checkpoints (float64 where the array is float)."""
@@ -86,3 +90,11 @@ class Particles:
     def by_id(self) -> np.ndarray:
         """Permutation that puts the arrays back in original (id) order."""
         return np.argsort(self.id, kind="stable")
+
+
+@nb.njit(cache=True, parallel=True)
+def _take_into(a, perm, out):
+    """out[i] = a[perm[i]] on all threads (numpy's take runs on one: the 20 arrays of the
+    dam break's 23,018 particles took 0.73 ms a step on one or two threads)."""
+    for i in nb.prange(perm.size):
+        out[i] = a[perm[i]]

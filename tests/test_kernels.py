@@ -49,3 +49,15 @@ def test_gradient_odd_and_zero_sum_on_lattice(name):
     assert abs(gx.sum()) < 1e-9 * np.abs(gx).sum()
     assert abs(gy.sum()) < 1e-9 * np.abs(gy).sum()
     assert np.abs(gx).sum() > 0
+
+
+@pytest.mark.parametrize("name", sorted(KERNELS))
+def test_f_is_dwdr_over_r(name):
+    """kernel_f(r) = W'(r) / r to round-off over the support, 0 from 2h on, finite at r = 0."""
+    from sphsim.kernels import kernel_dwdr, kernel_f, kernel_id
+    k = kernel_id(name)
+    h = 0.013
+    for r in np.linspace(1e-4 * h, 2.2 * h, 101):
+        f, ref = kernel_f(r, h, k), kernel_dwdr(r, h, k) / r
+        assert abs(f - ref) <= 1e-13 * abs(kernel_f(1e-4 * h, h, k)), r
+    assert kernel_f(2.0 * h, h, k) == 0.0 and math.isfinite(kernel_f(0.0, h, k))

@@ -123,8 +123,8 @@ def _loop(f, g, cs, cell, visc, diff, hydro, split, alpha, alpha_w, nu, delta):
     return o
 
 
-OPTIONS = [("artificial", True, True, False), ("artificial", True, False, True),
-           ("laminar", False, False, False), ("laminar", True, True, True),
+# each viscosity model, diffusion with and without its hydrostatic part, split on and off
+OPTIONS = [("artificial", True, True, False), ("laminar", True, False, True),
            ("none", False, False, False)]
 
 

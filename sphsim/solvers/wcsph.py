@@ -26,7 +26,7 @@ import numba as nb
 import numpy as np
 
 from ..damping import apply_layers
-from ..kernels import kernel_dwdr, kernel_id
+from ..kernels import kernel_f, kernel_id
 from ..neighbours import bin_particles, row_strips
 from ..motion import period_dt
 from ..particles import BOUNDARY, FLUID, LOST
@@ -160,7 +160,7 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
                             if r2 >= h2:
                                 continue
                             r = r2 ** 0.5
-                            F = kernel_dwdr(r, h, K) / r
+                            F = kernel_f(r, h, K)
                             gwx = dx * F
                             gwy = dy * F
                             uij = ui - u[j]

@@ -318,3 +318,28 @@ def row_strips(cell_start, nx, ny, nstrip):
             k += 1
     bounds[k] = ny - 1
     return bounds[: k + 1]
+
+
+@nb.njit(cache=True)
+def strip_groups(bounds, cell_start, nx, colour, ngroup):
+    """The strips of one colour (strips colour, colour + 2, ... of `row_strips`, numbered k =
+    0, 1, ...) cut into `ngroup` runs of consecutive k with about equal numbers of particles:
+    run g is k = groups[g]:groups[g + 1]. One run per thread balances the pair loop where a
+    static split of the strips would not: late in the dam break the water is 30 rows deep and
+    the rows hold 220-1,220 particles each, so the first half of the strips held 2.4 times the
+    particles of the second (session 36). Which thread takes a strip does not change the sums."""
+    ns = bounds.size - 1
+    nk = (ns - colour + 1) // 2
+    cum = np.zeros(nk + 1, np.int64)
+    for k in range(nk):
+        s = 2 * k + colour
+        cum[k + 1] = cum[k] + cell_start[bounds[s + 1] * nx] - cell_start[bounds[s] * nx]
+    groups = np.empty(ngroup + 1, np.int64)
+    groups[0] = 0
+    k = 0
+    for g in range(1, ngroup):
+        while k < nk and cum[k] * ngroup < g * cum[nk]:
+            k += 1
+        groups[g] = k
+    groups[ngroup] = nk
+    return groups

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from sphsim.kernels import get_kernel
-from sphsim.neighbours import Grid, bin_particles, row_strips
+from sphsim.neighbours import Grid, bin_particles, row_strips, strip_groups
 from sphsim.particles import BOUNDARY, FLUID, LOST
 from sphsim.solvers.wcsph import make_rates
 
@@ -119,7 +119,7 @@ def _loop(f, g, cs, cell, visc, diff, hydro, split, alpha, alpha_w, nu, delta):
     rates(f["x"], f["y"], f["u"], f["v"], f["rho"], f["p"], pq, f["m"], f["kind"], cell, cs, g.nx,
           g.ny, H, C0, alpha, alpha_w, nu, delta, G[0], G[1], RHO0, B, GAMMA, LEVEL, RG, ONSET,
           o["ax"], o["ay"], o["drho"], o["px"], o["py"], o["vx"], o["vy"], o["dx"], o["dy"],
-          np.empty(n), np.empty(n), np.empty(n), np.empty(n))
+          np.empty(n), np.empty(n), np.empty(n), np.empty(n), numba.get_num_threads())
     return o
 
 
@@ -170,3 +170,20 @@ def test_row_strips_cover_the_rows_once_with_balanced_counts(nstrip):
     rows = np.diff(cs[np.arange(1, g.ny) * g.nx])
     assert counts.sum() == cs[(g.ny - 1) * g.nx] - cs[g.nx]
     assert counts.max() <= counts.sum() / nstrip + rows.max() + 1
+
+
+@pytest.mark.parametrize("ngroup", [1, 2, 3, 8])
+def test_strip_groups_split_each_colour_into_balanced_runs(ngroup):
+    """Each colour's strips are cut into ngroup consecutive runs that cover them once, none
+    holding more than its share plus one strip."""
+    f, g, cs, cell = _scene(1)
+    b = row_strips(cs, g.nx, g.ny, 16)
+    for colour in range(2):
+        ks = np.arange(colour, b.size - 1, 2)
+        cnt = np.array([cs[b[s + 1] * g.nx] - cs[b[s] * g.nx] for s in ks])
+        gr = strip_groups(b, cs, g.nx, colour, ngroup)
+        assert gr.size == ngroup + 1 and gr[0] == 0 and gr[-1] == ks.size
+        assert np.all(np.diff(gr) >= 0)
+        per = np.array([cnt[gr[i]:gr[i + 1]].sum() for i in range(ngroup)])
+        assert per.sum() == cnt.sum()
+        assert per.max() <= cnt.sum() / ngroup + cnt.max()

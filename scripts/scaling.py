@@ -120,6 +120,16 @@ NOTES = [  # what the table alone does not say; kept here so a re-run keeps it
     "times an iteration, past the 480 MB L3 from 3e5 particles on: memory bandwidth, which "
     "a smaller matrix (32-bit values in the preconditioner) would ease; not done. The 1e4 row "
     "(2.34 us) is the noisiest of the table: 0.94 s of timed loop.",
+    "Session 36 (2026-12-22 02:06-02:08 UTC, `--schemes wcsph`, alone; the ISPH rows are "
+    "session 20's): WCSPH with the pair loop that visits each pair once (wcsph_profile.md). "
+    "Two calls minutes apart gave 0.191-0.265 and 0.166-0.211 us a particle-step (the table: "
+    "the second), with `sphsim bench --threads 2` at 286 steps/s between them: the machine's "
+    "minute moves these rows more than the code does, and against session 19's 0.188-0.297 "
+    "they say little; the same-process comparison of wcsph_profile.md (1.57-1.85x on the dam "
+    "break) is the measure of the change. The cost per particle-step stays flat from 1e4 to "
+    "1e6 particles (no bend), the memory 309 bytes a particle at 1e6 (290 in session 19: the "
+    "loop's per-particle arrays, V and p / rho^2 since session 35, the body force's (p - p_h)"
+    " / rho^2 now).",
 ]
 
 

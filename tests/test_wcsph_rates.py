@@ -77,7 +77,8 @@ def _brute(f, visc, diff, hydro, split, alpha, alpha_w, nu, delta):
     if visc == "artificial":
         vr = uij * dx + vij * dy
         a = np.where(both, alpha, alpha_w)
-        s_v = np.where(vr < 0, a * C0 * H * vr / (r2 + eta2) / (0.5 * (rho[:, None] + rho[None, :])), 0.0)
+        rho_bar = 0.5 * (rho[:, None] + rho[None, :])
+        s_v = np.where(vr < 0, a * C0 * H * vr / (r2 + eta2) / rho_bar, 0.0)
     else:
         s_v = np.zeros_like(s)
     mj = m[None, :]

@@ -71,9 +71,10 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
     round-off (tests/test_wcsph_rates.py against a brute-force gather). The rows are cut into
     strips (neighbours.row_strips) run even ones in parallel, then odd ones, so no two threads
     write the same particle; each thread takes a run of strips with its share of the particles
-    (neighbours.strip_groups), and the sums do not depend on the thread count. Same process, dam break at dx = 0.01 m: the loop 13.9 -> 8.7 ms
-    on one thread, 7.5 -> 4.3 ms on two (medians of four); the whole step 1.43-1.46x faster
-    (session 36).
+    (neighbours.strip_groups), and the sums do not depend on the thread count. Dam break at
+    dx = 0.01 m, both loops in one process: 13.9 -> 8.7 ms on one thread, 7.5 -> 4.3 ms on two;
+    with the other changes of docs/validation/wcsph_profile.md the whole step is 1.57-1.85
+    times shorter than session 35's (session 36).
 
     With `forces`, a pair of a boundary and a fluid particle also gives the boundary particle
     w its force m_w m_f (...) grad_w W_wf, exactly minus what the pair gives the fluid
@@ -390,8 +391,9 @@ class WCSPH:
                    self.cell, self.cell_start, self.grid.nx, self.grid.ny, self.h, self.c0,
                    self.alpha, self.alpha_wall, self.nu, self.delta, self.gx, self.gy, self.rho0,
                    self.B, self.gamma, self.level,
-                   self.rg, self.onset, parts.ax, parts.ay, parts.drho, *self.boundary_force.values(),
-                   *self._per_particle(parts.n), nb.get_num_threads())
+                   self.rg, self.onset, parts.ax, parts.ay, parts.drho,
+                   *self.boundary_force.values(), *self._per_particle(parts.n),
+                   nb.get_num_threads())
         t3 = time.perf_counter()
         self.timers["neighbours"] += t1 - t0
         self.timers["walls"] += t2 - t1

@@ -1,9 +1,10 @@
 """Force of the fluid on boundary particles, from the same pair terms as the fluid's momentum
 equation (seed eq. 7, symmetric pressure form, and the viscous term), so that the force on
 boundary particle w, m_w sum_f (...) grad_w W_wf, is minus the sum of what the pair terms give
-the fluid. Pressure and viscous parts are kept apart. Used by WCSPH inside its rates loop and
-by ISPH after its pressure solve (where the fluid's own gradient is the renormalised one, and
-these symmetric-form forces are the measurement).
+the fluid. Pressure and viscous parts are kept apart. Used by ISPH after its pressure solve
+(where the fluid's own gradient is the renormalised one, and these symmetric-form forces are
+the measurement); WCSPH's rates loop, which visits each pair once, gives the boundary particle
+of a fluid-boundary pair the same terms itself (solvers/wcsph.py make_rates).
 
 The same loop also sums the pressure force with the still-water hydrostatic pressure
 p_h = rho0 |g| (level - y)^+ taken out of both particles of every pair ("dynamic" part,
@@ -28,16 +29,15 @@ VISC_CODES = {"none": 0, "artificial": 1, "laminar": 2}
 
 
 @nb.njit(cache=True, inline="always")
-def boundary_force(K, VISC, RENORM, i, x, y, u, v, rho, p, m, kind, L, cell, cell_start, nx, h,
+def boundary_force(K, VISC, i, x, y, u, v, rho, p, m, kind, L, cell, cell_start, nx, h,
                    h2, eta2, c0, alpha, nu, level, rg, fpx, fpy, fvx, fvy, fdx, fdy):
     """Pressure and viscous force of the fluid on boundary particle i (inlined into the
-    callers' loops); K the kernel (kernels.KERNEL_IDS), VISC the viscosity model (VISC_CODES),
-    RENORM whether each pair's kernel gradient is renormalised by the fluid particle's matrix
-    L_f (Bonet & Lok 1999): ISPH's pressure is free of the lattice moment error that WCSPH's
-    pressure carries (the quartic's moment at h = 1.3 dx is 0.9775), so the plain pair sum
-    would read its wall load that much low. Without it L is not read (pass any (k, 2, 2)
-    array). The callers pass constants, so the branches fold at compile time. level and rg
-    (rho0 |g|) give the hydrostatic pressure taken out of the dynamic part."""
+    caller's loop); K the kernel (kernels.KERNEL_IDS), VISC the viscosity model (VISC_CODES).
+    Each pair's kernel gradient is renormalised by the fluid particle's matrix L_f (Bonet &
+    Lok 1999): ISPH's pressure is free of the lattice moment error that WCSPH's pressure
+    carries (the quartic's moment at h = 1.3 dx is 0.9775), so the plain pair sum would read
+    its wall load that much low. level and rg (rho0 |g|) give the hydrostatic pressure taken
+    out of the dynamic part."""
     c = cell[i]
     rho_i = rho[i]
     pr_i = p[i] / (rho_i * rho_i)
@@ -60,12 +60,8 @@ def boundary_force(K, VISC, RENORM, i, x, y, u, v, rho, p, m, kind, L, cell, cel
                 continue
             r = r2 ** 0.5
             F = kernel_dwdr(r, h, K) / r
-            if RENORM:
-                gx = (L[j, 0, 0] * dx + L[j, 0, 1] * dy) * F
-                gy = (L[j, 1, 0] * dx + L[j, 1, 1] * dy) * F
-            else:
-                gx = dx * F
-                gy = dy * F
+            gx = (L[j, 0, 0] * dx + L[j, 0, 1] * dy) * F
+            gy = (L[j, 1, 0] * dx + L[j, 1, 1] * dy) * F
             s = pressure_pair(m[j], pr_i, pressure_over_rho2(p[j], rho[j]))
             px += s * gx
             py += s * gy
@@ -107,7 +103,7 @@ def make_boundary_forces_renormalised(kernel: str, viscosity: str):
         eta2 = 0.01 * h * h
         for i in nb.prange(x.size):
             if kind[i] == BOUNDARY:
-                boundary_force(K, VISC, True, i, x, y, u, v, rho, p, m, kind, L, cell,
+                boundary_force(K, VISC, i, x, y, u, v, rho, p, m, kind, L, cell,
                                cell_start, nx, h, h2, eta2, c0, alpha, nu, level, rg, fpx, fpy,
                                fvx, fvy, fdx, fdy)
             else:

@@ -125,125 +125,126 @@ def make_rates(kernel: str, viscosity: str, diffusion: bool, hydrostatic: bool, 
             groups = strip_groups(bounds, cell_start, nx, colour, nth)  # a run per thread
             for g in nb.prange(nth):
                 for k in range(groups[g], groups[g + 1]):
-                  s = 2 * k + colour
-                  for i in range(cell_start[bounds[s] * nx], cell_start[bounds[s + 1] * nx]):
-                      c = cell[i]
-                      fi = kind[i] == FLUID
-                      xi = x[i]
-                      yi = y[i]
-                      ui = u[i]
-                      vi = v[i]
-                      m_i = m[i]
-                      rho_i = rho[i]
-                      vol_i = vol[i]
-                      pr_i = prq[i]
-                      axi = 0.0
-                      ayi = 0.0
-                      dri = 0.0
-                      bpx = 0.0
-                      bpy = 0.0
-                      bvx = 0.0
-                      bvy = 0.0
-                      bdx = 0.0
-                      bdy = 0.0
-                      for half in range(2):
-                          if half == 0:  # the rest of i's cell and the cell to its right
-                              j0 = i + 1
-                              j1 = cell_start[c + 2]
-                          else:  # the three cells of the row above
-                              j0 = cell_start[c + nx - 1]
-                              j1 = cell_start[c + nx + 2]
-                          for j in range(j0, j1):
-                              fj = kind[j] == FLUID
-                              if not (fi or fj):
-                                  continue
-                              dx = xi - x[j]
-                              dy = yi - y[j]
-                              r2 = dx * dx + dy * dy
-                              if r2 >= h2:
-                                  continue
-                              r = r2 ** 0.5
-                              F = kernel_f(r, h, K)
-                              gwx = dx * F
-                              gwy = dy * F
-                              uij = ui - u[j]
-                              vij = vi - v[j]
-                              rho_j = rho[j]
-                              m_j = m[j]
-                              # per unit mass of the other particle: i gains m_j * t grad_i W,
-                              # j gains -m_i * t grad_i W (grad_j W_ji = -grad_i W_ij)
-                              sp = pressure_pair(1.0, pr_i, prq[j])
-                              sv = 0.0
-                              if VISC == 1:
-                                  a_ij = alpha if fi and fj else alpha_w
-                                  sv = viscosity_monaghan1992(uij * dx + vij * dy, r2, eta2, h,
-                                                              a_ij, c0, rho_i, rho_j, 1.0)
-                              s = sp + sv
-                              if VISC == 2:
-                                  q = viscosity_morris1997(r2 * F, r2, eta2, nu, rho_i, rho_j, 1.0)
-                              dd = 0.0
-                              if DIFF and fi and fj:
-                                  dh = 0.0
-                                  if HYDRO:
-                                      dh = hydrostatic_density_difference(dx, dy, gx, gy, hcoef)
-                                  dd = density_diffusion_molteni2009(rho_i, rho_j, dh, r2 * F,
-                                                                     r2, eta2, delta, h, c0, 1.0)
-                              if fi:
-                                  axi += m_j * s * gwx
-                                  ayi += m_j * s * gwy
-                                  if VISC == 2:
-                                      axi += m_j * q * uij
-                                      ayi += m_j * q * vij
-                                  dri += continuity_pair(rho_i, vol[j], uij, vij, gwx, gwy)
-                                  dri += dd * vol[j]
-                              if fj:
-                                  ax[j] -= m_i * s * gwx
-                                  ay[j] -= m_i * s * gwy
-                                  if VISC == 2:
-                                      ax[j] -= m_i * q * uij
-                                      ay[j] -= m_i * q * vij
-                                  drho[j] += continuity_pair(rho_j, vol_i, uij, vij, gwx, gwy)
-                                  drho[j] -= dd * vol_i
-                              if FORCES and not (fi and fj):
-                                  # force of the fluid particle on the boundary one, m_b m_f t
-                                  # grad_b W; pressure from p (not p - p_r), dynamic from p - p_h
-                                  mm = m_i * m_j
-                                  tp = mm * pressure_pair(1.0, prb[i], prb[j])
-                                  td = mm * pressure_pair(1.0, prd[i], prd[j])
-                                  tv = mm * sv
-                                  if VISC == 2:
-                                      tq = mm * q
-                                  if fj:  # i the boundary particle, grad_i W = (gwx, gwy)
-                                      bpx += tp * gwx
-                                      bpy += tp * gwy
-                                      bdx += td * gwx
-                                      bdy += td * gwy
-                                      bvx += tv * gwx
-                                      bvy += tv * gwy
-                                      if VISC == 2:
-                                          bvx += tq * uij
-                                          bvy += tq * vij
-                                  else:  # j the boundary particle, grad_j W = -(gwx, gwy)
-                                      fpx[j] -= tp * gwx
-                                      fpy[j] -= tp * gwy
-                                      fdx[j] -= td * gwx
-                                      fdy[j] -= td * gwy
-                                      fvx[j] -= tv * gwx
-                                      fvy[j] -= tv * gwy
-                                      if VISC == 2:
-                                          fvx[j] -= tq * uij
-                                          fvy[j] -= tq * vij
-                      if fi:
-                          ax[i] += axi
-                          ay[i] += ayi
-                          drho[i] += dri
-                      elif FORCES:
-                          fpx[i] += bpx
-                          fpy[i] += bpy
-                          fvx[i] += bvx
-                          fvy[i] += bvy
-                          fdx[i] += bdx
-                          fdy[i] += bdy
+                    s = 2 * k + colour
+                    for i in range(cell_start[bounds[s] * nx], cell_start[bounds[s + 1] * nx]):
+                        c = cell[i]
+                        fi = kind[i] == FLUID
+                        xi = x[i]
+                        yi = y[i]
+                        ui = u[i]
+                        vi = v[i]
+                        m_i = m[i]
+                        rho_i = rho[i]
+                        vol_i = vol[i]
+                        pr_i = prq[i]
+                        axi = 0.0
+                        ayi = 0.0
+                        dri = 0.0
+                        bpx = 0.0
+                        bpy = 0.0
+                        bvx = 0.0
+                        bvy = 0.0
+                        bdx = 0.0
+                        bdy = 0.0
+                        for half in range(2):
+                            if half == 0:  # the rest of i's cell and the cell to its right
+                                j0 = i + 1
+                                j1 = cell_start[c + 2]
+                            else:  # the three cells of the row above
+                                j0 = cell_start[c + nx - 1]
+                                j1 = cell_start[c + nx + 2]
+                            for j in range(j0, j1):
+                                fj = kind[j] == FLUID
+                                if not (fi or fj):
+                                    continue
+                                dx = xi - x[j]
+                                dy = yi - y[j]
+                                r2 = dx * dx + dy * dy
+                                if r2 >= h2:
+                                    continue
+                                r = r2 ** 0.5
+                                F = kernel_f(r, h, K)
+                                gwx = dx * F
+                                gwy = dy * F
+                                uij = ui - u[j]
+                                vij = vi - v[j]
+                                rho_j = rho[j]
+                                m_j = m[j]
+                                # per unit mass of the other particle: i gains m_j * t grad_i W,
+                                # j gains -m_i * t grad_i W (grad_j W_ji = -grad_i W_ij)
+                                sp = pressure_pair(1.0, pr_i, prq[j])
+                                sv = 0.0
+                                if VISC == 1:
+                                    a_ij = alpha if fi and fj else alpha_w
+                                    sv = viscosity_monaghan1992(uij * dx + vij * dy, r2, eta2, h,
+                                                                a_ij, c0, rho_i, rho_j, 1.0)
+                                s = sp + sv
+                                if VISC == 2:
+                                    q = viscosity_morris1997(r2 * F, r2, eta2, nu, rho_i, rho_j,
+                                                             1.0)
+                                dd = 0.0
+                                if DIFF and fi and fj:
+                                    dh = 0.0
+                                    if HYDRO:
+                                        dh = hydrostatic_density_difference(dx, dy, gx, gy, hcoef)
+                                    dd = density_diffusion_molteni2009(rho_i, rho_j, dh, r2 * F,
+                                                                       r2, eta2, delta, h, c0, 1.0)
+                                if fi:
+                                    axi += m_j * s * gwx
+                                    ayi += m_j * s * gwy
+                                    if VISC == 2:
+                                        axi += m_j * q * uij
+                                        ayi += m_j * q * vij
+                                    dri += continuity_pair(rho_i, vol[j], uij, vij, gwx, gwy)
+                                    dri += dd * vol[j]
+                                if fj:
+                                    ax[j] -= m_i * s * gwx
+                                    ay[j] -= m_i * s * gwy
+                                    if VISC == 2:
+                                        ax[j] -= m_i * q * uij
+                                        ay[j] -= m_i * q * vij
+                                    drho[j] += continuity_pair(rho_j, vol_i, uij, vij, gwx, gwy)
+                                    drho[j] -= dd * vol_i
+                                if FORCES and not (fi and fj):
+                                    # force of the fluid particle on the boundary one, m_b m_f t
+                                    # grad_b W; pressure from p (not p - p_r), dynamic from p - p_h
+                                    mm = m_i * m_j
+                                    tp = mm * pressure_pair(1.0, prb[i], prb[j])
+                                    td = mm * pressure_pair(1.0, prd[i], prd[j])
+                                    tv = mm * sv
+                                    if VISC == 2:
+                                        tq = mm * q
+                                    if fj:  # i the boundary particle, grad_i W = (gwx, gwy)
+                                        bpx += tp * gwx
+                                        bpy += tp * gwy
+                                        bdx += td * gwx
+                                        bdy += td * gwy
+                                        bvx += tv * gwx
+                                        bvy += tv * gwy
+                                        if VISC == 2:
+                                            bvx += tq * uij
+                                            bvy += tq * vij
+                                    else:  # j the boundary particle, grad_j W = -(gwx, gwy)
+                                        fpx[j] -= tp * gwx
+                                        fpy[j] -= tp * gwy
+                                        fdx[j] -= td * gwx
+                                        fdy[j] -= td * gwy
+                                        fvx[j] -= tv * gwx
+                                        fvy[j] -= tv * gwy
+                                        if VISC == 2:
+                                            fvx[j] -= tq * uij
+                                            fvy[j] -= tq * vij
+                        if fi:
+                            ax[i] += axi
+                            ay[i] += ayi
+                            drho[i] += dri
+                        elif FORCES:
+                            fpx[i] += bpx
+                            fpy[i] += bpy
+                            fvx[i] += bvx
+                            fvy[i] += bvy
+                            fdx[i] += bdx
+                            fdy[i] += bdy
 
     return rates
 

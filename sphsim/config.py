@@ -218,6 +218,12 @@ class ISPH(_Model):
                "swept at once on the threads (hybrid Gauss-Seidel: Jacobi between blocks; the "
                "CG solve 12-18% shorter on two threads, docs/validation/amg.md); 1: plain "
                "Gauss-Seidel, pyamg's cycle to the bit")
+    sparsify: Annotated[Float, Field(ge=0, lt=1)] = _f(
+        0.02, "", "build the AMG hierarchy on (and smooth with) the system with each coupling "
+                  "below this fraction of sqrt(a_ii a_jj) lumped onto its row's diagonal; CG "
+                  "still solves the system itself to rtol (0: the system as it is; 0.02 cut "
+                  "AMG set-up plus CG by 12-18% on the dam break and the wave tank, 0.03 "
+                  "slowed the wave tank: docs/validation/amg.md, session 37)")
     max_iterations: Annotated[Int, Field(ge=1, le=100000)] = _f(
         500, "", "CG iterations before the solve counts as failed")
     rebuild: Literal["cost", "iterations"] = _f(

@@ -199,7 +199,8 @@ def test_fine_update_smooths_the_new_system_with_the_coarse_levels_kept(system, 
     its = {}
     for fine in (False, True):
         ps = _pressure_solver(f"solver.isph.amg={amg}", "solver.isph.refresh=false",
-                              "solver.isph.rebuild_factor=100", f"solver.isph.fine_update={fine}")
+                              "solver.isph.rebuild_factor=100", f"solver.isph.fine_update={fine}",
+                              "solver.isph.sparsify=0")
         ps.solve(A, b, np.zeros(parts.n))
         coarse = [L.A for L in ps.ml.levels[1:]]
         x2 = ps.solve(A2, b2, np.zeros(parts.n))
@@ -214,6 +215,51 @@ def test_fine_update_smooths_the_new_system_with_the_coarse_levels_kept(system, 
     a1, a2 = u @ (ps.M @ v), v @ (ps.M @ u)
     assert abs(a1 - a2) <= 1e-10 * (abs(a1) + abs(a2))
     assert its[True] < its[False], its
+
+
+@pytest.mark.parametrize("theta", [0.02, 0.05])
+def test_sparsified_matrix_lumps_small_couplings_and_cg_still_solves_the_system(system, theta):
+    """ppe.sparsify moves each off-diagonal coupling below theta sqrt(a_ii a_jj) onto its row's
+    diagonal: the stored entries are exactly the diagonal and the couplings at or above the
+    bound (against a dense reference), the values are A's but for the diagonal, which takes
+    the dropped ones, so every row sum is kept and the matrix stays symmetric and weakly
+    diagonally dominant. CG preconditioned by the V-cycle of the hierarchy built on it solves
+    the system itself to the tolerance, in at most a few more iterations than with the
+    hierarchy of the whole system."""
+    from sphsim.buffers import ArrayPool
+    from sphsim.solvers.ppe import sparsify
+    s, parts, code = system
+    A, b = _assemble(s, parts, code, 0.0, -9810.0, np.zeros(parts.n))
+    D = A.toarray()
+    d = np.diag(D)
+    sc = np.sqrt(theta * np.abs(d))
+    off = ~np.eye(D.shape[0], dtype=bool)
+    stored = np.zeros_like(off)
+    stored[np.repeat(np.arange(A.shape[0]), np.diff(A.indptr)), A.indices] = True
+    kept = stored & (~off | (np.abs(D) >= sc[:, None] * sc[None, :]))
+    dropped = stored & ~kept
+    assert dropped.any() and (kept & off).any()
+    for pool in (None, ArrayPool()):
+        S = sparsify(A, theta, pool)
+        got = np.zeros_like(stored)
+        got[np.repeat(np.arange(S.shape[0]), np.diff(S.indptr)), S.indices] = True
+        np.testing.assert_array_equal(got, kept)
+        Sd = S.toarray()
+        np.testing.assert_array_equal(Sd[off], np.where(kept, D, 0.0)[off])
+        np.testing.assert_allclose(np.diag(Sd), d + np.where(dropped, D, 0.0).sum(axis=1),
+                                   rtol=1e-13)
+        np.testing.assert_allclose(Sd.sum(axis=1), D.sum(axis=1), rtol=0,
+                                   atol=1e-12 * np.abs(d).max())
+        assert abs(S - S.T).max() == 0.0
+        assert np.all(np.diag(Sd) >= np.abs(np.where(off, Sd, 0.0)).sum(axis=1) * (1 - 1e-12))
+    its = {}
+    for th in (0.0, theta):
+        ps = _pressure_solver("solver.isph.amg=ruge_stuben", f"solver.isph.sparsify={th}")
+        x = ps.solve(A, b, np.zeros(parts.n))
+        assert np.linalg.norm(A @ x - b) <= 1.01 * ps.rtol * np.linalg.norm(b)
+        its[th] = ps.stats["iterations"]
+        assert (ps.ml.levels[0].A.nnz < A.nnz) == (th > 0)
+    assert its[theta] <= its[0.0] + 4, its
 
 
 @pytest.mark.parametrize("amg", ["smoothed_aggregation", "ruge_stuben"])

@@ -12,8 +12,9 @@ inside a block and Jacobi between blocks ("hybrid" Gauss-Seidel, as hypre's Boom
 several threads: Baker, Falgout, Kolev & Yang 2011, "Multigrid smoothers for ultraparallel
 computing", SIAM J. Sci. Comput. 33). The particles are ordered by cell, so a block is a
 compact region and few of its couplings cross to another. The coarsest level's solve is the
-hierarchy's own (ppe.CoarseSolve, a dense Cholesky factor). docs/validation/amg.md (sessions 17, 19) has the
-timings.
+product with the dense inverse of the hierarchy's ppe.CoarseSolve. The whole cycle is one
+compiled call on the hierarchy packed into joint arrays (`VCycle`), which solvers.cg's compiled
+loop calls in turn. docs/validation/amg.md (sessions 17, 19, 37) has the timings.
 """
 from __future__ import annotations
 
@@ -100,10 +101,10 @@ def _ranges(Ap, Aj, bounds, first, last):
             q = Ap[i]
             e = Ap[i + 1]
             while q < e and Aj[q] < lo:
-                q += 1
+                q += np.uint64(1)
             first[i] = q
             while q < e and Aj[q] < hi:
-                q += 1
+                q += np.uint64(1)
             last[i] = q
 
 
@@ -167,12 +168,6 @@ _SERIAL = _make_products(False)
 _PARALLEL = _make_products(True)
 
 
-def products(rows: int):
-    """(residual, matvec, add_matvec) for a matrix of this many rows: on all threads from
-    PARALLEL_ROWS up."""
-    return _PARALLEL if rows >= PARALLEL_ROWS else _SERIAL
-
-
 def csr_arrays(M):
     """The CSR arrays, the indices as unsigned views: numba wraps negative indices of a
     signed type at run time, which made its matrix-vector loop twice as slow as scipy's
@@ -184,15 +179,115 @@ def csr_arrays(M):
             M.data)
 
 
+_residual_s, _matvec_s, _add_matvec_s = _SERIAL
+_residual_p, _matvec_p, _add_matvec_p = _PARALLEL
+
+
+@nb.njit(cache=True)
+def _down(Ap, Aj, Ax, first, last, bounds, par, x, b, r, Rp, Rj, Rx, bc):
+    """A level on the way down: one forward sweep from x = 0, the residual r = b - A x and its
+    restriction bc = R r. `bounds` empty: plain Gauss-Seidel; else hybrid over those blocks
+    (x = 0: nothing across the blocks)."""
+    x[:] = 0.0
+    if bounds.size == 0:
+        _gs_forward(Ap, Aj, Ax, x, b)
+    else:
+        _hgs_forward(Ap, Aj, Ax, first, last, x, b, bounds)
+    if par:
+        _residual_p(Ap, Aj, Ax, x, b, r)
+        _matvec_p(Rp, Rj, Rx, r, bc)
+    else:
+        _residual_s(Ap, Aj, Ax, x, b, r)
+        _matvec_s(Rp, Rj, Rx, r, bc)
+
+
+@nb.njit(cache=True)
+def _up(Ap, Aj, Ax, first, last, bounds, par, x, b, r, Pp, Pj, Px, xc):
+    """A level on the way up: the coarse correction x += P xc, then one backward sweep (hybrid:
+    the couplings across blocks, at x from before the sweep, moved to the right-hand side r)."""
+    if par:
+        _add_matvec_p(Pp, Pj, Px, xc, x)
+    else:
+        _add_matvec_s(Pp, Pj, Px, xc, x)
+    if bounds.size == 0:
+        _gs_backward(Ap, Aj, Ax, x, b)
+    else:
+        cross_residual(Ap, Aj, Ax, first, last, x, b, r)
+        _hgs_backward(Ap, Aj, Ax, first, last, x, r, bounds)
+
+
+@nb.njit(cache=True)
+def _level(n, cAp, cf, cl, aoff, bnd, boff, xv, bv, rv, voff, lvl):
+    """Level lvl's slices of the packed arrays: its matrix's row pointers (level >= 1), block
+    ranges, block bounds and its x, b and r."""
+    nl, v = n[lvl], voff[lvl]
+    return (cAp[aoff[lvl]:aoff[lvl] + nl + 1], cf[v:v + nl], cl[v:v + nl],
+            bnd[boff[lvl]:boff[lvl + 1]], xv[v:v + nl], bv[v:v + nl], rv[v:v + nl])
+
+
+@nb.njit(cache=True)
+def _cycle(n, par, A0p, A0j, A0x, f0, l0, cAp, cAj, cAx, cf, cl, aoff, Rp, Rj, Rx, roff,
+           Pp, Pj, Px, poff, bnd, boff, inv, xv, bv, rv, voff, b, x):
+    """x = the V-cycle applied to b from a zero guess, on the packed hierarchy of `VCycle`
+    (level 0's matrix apart, the coarser levels' matrices, every level's R and P and work
+    vectors concatenated, each level's slice from its offsets)."""
+    L = n.size - 1
+    for lvl in range(L):
+        Ap, f, la, bd, xl, bl, rl = _level(n, cAp, cf, cl, aoff, bnd, boff, xv, bv, rv, voff, lvl)
+        _, _, _, _, _, bc, _ = _level(n, cAp, cf, cl, aoff, bnd, boff, xv, bv, rv, voff, lvl + 1)
+        R = Rp[roff[lvl]:roff[lvl] + n[lvl + 1] + 1]
+        if lvl == 0:
+            _down(A0p, A0j, A0x, f0, l0, bd, par[0], x, b, rl, R, Rj, Rx, bc)
+        else:
+            _down(Ap, cAj, cAx, f, la, bd, par[lvl], xl, bl, rl, R, Rj, Rx, bc)
+    _, _, _, _, xc, bc, _ = _level(n, cAp, cf, cl, aoff, bnd, boff, xv, bv, rv, voff, L)
+    xc[:] = np.dot(inv, bc)
+    for lvl in range(L - 1, -1, -1):
+        Ap, f, la, bd, xl, bl, rl = _level(n, cAp, cf, cl, aoff, bnd, boff, xv, bv, rv, voff, lvl)
+        _, _, _, _, xc, _, _ = _level(n, cAp, cf, cl, aoff, bnd, boff, xv, bv, rv, voff, lvl + 1)
+        P = Pp[poff[lvl]:poff[lvl] + n[lvl] + 1]
+        if lvl == 0:
+            _up(A0p, A0j, A0x, f0, l0, bd, par[0], x, b, rl, P, Pj, Px, xc)
+        else:
+            _up(Ap, cAj, cAx, f, la, bd, par[lvl], xl, bl, rl, P, Pj, Px, xc)
+
+
+def _pack(mats):
+    """One CSR matrix of the given list: the row pointers (uint64, each shifted to its matrix's
+    place in the joint column and value arrays) one after another, each n_k + 1 long, with the
+    start of each; the columns as uint32, the values as float64, joined."""
+    ptrs, cols, vals, starts = [], [], [], []
+    nz = row = 0
+    for M in mats:
+        p, j, v = csr_arrays(M)
+        starts.append(row)
+        ptrs.append(p.astype(np.uint64) + np.uint64(nz))
+        cols.append(j.astype(np.uint32, copy=False))
+        vals.append(np.asarray(v, dtype=np.float64))
+        nz += v.size
+        row += p.size
+    empty = [np.zeros(0, np.uint64)]
+    return (np.concatenate(ptrs or empty), np.concatenate(cols or [np.zeros(0, np.uint32)]),
+            np.concatenate(vals or [np.zeros(0)]), np.asarray(starts + [row], np.int64))
+
+
 class VCycle:
     """x = M b for the V-cycle of `ml` from a zero guess: pyamg's `__solve(0, x, b, 'V')` with
     x = 0 for a hierarchy whose smoothers are one forward Gauss-Seidel sweep before the coarse
     correction and one backward sweep after (ppe.SMOOTHING, which every hierarchy of
-    ppe.PressureSolver has). With `blocks` > 1 the levels of at least `block_rows` rows are
-    smoothed by hybrid Gauss-Seidel over that many row blocks (the module's docstring; default
-    PARALLEL_ROWS); the smaller levels as pyamg does. `reuse`: an earlier VCycle whose levels
-    with the same matrix objects keep its block ranges. A blocked level's matrix has its
-    columns sorted in place (scipy's sort_indices) where they were not."""
+    ppe.PressureSolver has), and whose coarsest solve is a ppe.CoarseSolve (its dense inverse
+    applied as a product, here in the compiled cycle). With `blocks` > 1 the levels of at
+    least `block_rows` rows are smoothed by hybrid Gauss-Seidel over that many row blocks (the
+    module's docstring; default PARALLEL_ROWS); the smaller levels as pyamg does. The whole
+    cycle is one compiled call (`_cycle`) on the hierarchy packed into joint arrays: the
+    finest matrix as it is, the coarser levels' matrices, all R and P, the block bounds and
+    the work vectors, each level a slice (called level by level from Python, the cycle's 20-odd
+    calls cost 0.35 of its 1.2 ms on the dam break's system at dx = 0.01 m: amg.md, session
+    37). `reuse`: an earlier VCycle of a hierarchy with the same coarse levels (the same
+    matrix objects, as a fine-level update makes) whose packed coarse part this one shares.
+    A blocked level's matrix has its columns sorted in place (scipy's sort_indices) where they
+    were not. `arrays` is the packed hierarchy, the arguments of `_cycle` but b and x, as
+    solvers.cg hands it to its compiled loop."""
 
     def __init__(self, ml, blocks: int = 1, block_rows: int | None = None, reuse=None):
         self.ml = ml
@@ -205,61 +300,77 @@ class VCycle:
         for L, bd in zip(lv[:-1], self.bounds):
             if bd is not None and not L.A.has_sorted_indices:
                 L.A.sort_indices()  # the block ranges need each row's columns in order
-        self.A = [csr_arrays(L.A) for L in lv[:-1]]
-        self.ranges = []
-        for k, (a, bd) in enumerate(zip(self.A, self.bounds)):
-            shared = (reuse is not None and k < len(reuse.ml.levels) - 1
-                      and reuse.ml.levels[k].A is lv[k].A
-                      and (reuse.bounds[k] is None) == (bd is None))
-            if shared:
-                self.ranges.append(reuse.ranges[k])
-            else:
-                self.ranges.append(block_ranges(a[0], a[1], bd) if bd is not None else None)
-        self.R = [csr_arrays(L.R) for L in lv[:-1]]
-        self.P = [csr_arrays(L.P) for L in lv[:-1]]
-        self.ops = [products(n) for n in self.n]
-        self.x = [None] + [np.empty(n) for n in self.n[1:]]
-        self.b = [None] + [np.empty(n) for n in self.n[1:]]
-        self.r = [np.empty(n) for n in self.n[:-1]]
+        self.par = np.array([n >= PARALLEL_ROWS for n in self.n[:-1]], dtype=np.bool_)
+        a0 = csr_arrays(lv[0].A)
+        if self.bounds[0] is None:
+            r0 = (np.zeros(0, np.uint64), np.zeros(0, np.uint64))
+        elif (reuse is not None and reuse.ml.levels[0].A is lv[0].A
+              and reuse.bounds[0] is not None and np.array_equal(reuse.bounds[0], self.bounds[0])):
+            r0 = reuse.fine_ranges
+        else:
+            r0 = block_ranges(a0[0], a0[1], self.bounds[0])
+        self.fine_ranges = r0
+        self.coarse = self._coarse_part(reuse)
+        self.arrays = (np.asarray(self.n, np.int64), self.par, *a0, *r0, *self.coarse)
+        self.xb = np.empty(self.n[0])
+
+    def _same_coarse(self, other) -> bool:
+        a, b = other.ml.levels, self.ml.levels
+        if len(a) != len(b) or other.n[1:] != self.n[1:]:
+            return False
+        if any(x.A is not y.A for x, y in zip(a[1:], b[1:])):
+            return False
+        if any(x.R is not y.R or x.P is not y.P for x, y in zip(a[:-1], b[:-1])):
+            return False
+        return all((p is None) == (q is None) and (p is None or np.array_equal(p, q))
+                   for p, q in zip(other.bounds, self.bounds))
+
+    def _coarse_part(self, reuse):
+        if reuse is not None and self._same_coarse(reuse):
+            return reuse.coarse
+        lv = self.ml.levels
+        cAp, cAj, cAx, aoff = _pack([L.A for L in lv[1:-1]])
+        aoff = np.concatenate([[0], aoff])  # level k >= 1 at aoff[k]
+        voff = np.concatenate([[0], np.cumsum(self.n)]).astype(np.int64)
+        total = int(voff[-1])
+        cf = np.zeros(total, np.uint64)
+        cl = np.zeros(total, np.uint64)
+        for k in range(1, len(lv) - 1):
+            bd = self.bounds[k]
+            if bd is not None:
+                f, last = block_ranges(cAp[aoff[k]:aoff[k] + self.n[k] + 1], cAj, bd)
+                cf[voff[k]:voff[k] + self.n[k]] = f
+                cl[voff[k]:voff[k] + self.n[k]] = last
+        Rp, Rj, Rx, roff = _pack([L.R for L in lv[:-1]])
+        Pp, Pj, Px, poff = _pack([L.P for L in lv[:-1]])
+        bl = [np.zeros(0, np.int64) if bd is None else bd for bd in self.bounds[:-1]]
+        bnd = np.concatenate(bl) if bl else np.zeros(0, np.int64)
+        cum = np.cumsum([b.size for b in bl])
+        # one entry past the last level's, so that `_level` can slice the coarsest level too
+        boff = np.concatenate([[0], cum, cum[-1:]]).astype(np.int64)
+        inv = np.ascontiguousarray(self.ml.coarse_solver.sphsim.inverse(lv[-1].A))
+        return (cAp, cAj, cAx, cf, cl, aoff.astype(np.int64), Rp, Rj, Rx, roff,
+                Pp, Pj, Px, poff, bnd, boff, inv, np.empty(total), np.empty(total),
+                np.empty(total), voff)
 
     @staticmethod
     def supports(ml) -> bool:
         """Whether the hierarchy's levels are ones this cycle takes: CSR (or BSR with 1 x 1
-        blocks, as smoothed aggregation makes for a scalar problem), float64."""
+        blocks, as smoothed aggregation makes for a scalar problem), float64, with a
+        ppe.CoarseSolve on the coarsest level."""
         try:
             for L in ml.levels[:-1]:
                 for M in (L.A, L.R, L.P):
                     if M.dtype != np.float64 or not (
                             M.format == "csr" or M.format == "bsr" and M.blocksize == (1, 1)):
                         return False
-            return len(ml.levels) > 1 and ml.levels[-1].A.dtype == np.float64
+            return (len(ml.levels) > 1 and ml.levels[-1].A.dtype == np.float64
+                    and getattr(ml.coarse_solver, "sphsim", None) is not None)
         except AttributeError:
             return False
 
     def __call__(self, b):
         b = np.ascontiguousarray(np.ravel(b), dtype=np.float64)
-        last = len(self.n) - 1
-        x0 = np.zeros_like(b)
-        xs = [x0] + self.x[1:]
-        bs = [b] + self.b[1:]
-        for lvl in range(last):
-            x, bl, r = xs[lvl], bs[lvl], self.r[lvl]
-            if lvl:
-                x[:] = 0.0
-            residual, matvec, _ = self.ops[lvl]
-            if self.bounds[lvl] is None:
-                _gs_forward(*self.A[lvl], x, bl)
-            else:  # x = 0: nothing across the blocks
-                _hgs_forward(*self.A[lvl], *self.ranges[lvl], x, bl, self.bounds[lvl])
-            residual(*self.A[lvl], x, bl, r)
-            matvec(*self.R[lvl], r, bs[lvl + 1])
-        xs[last][:] = self.ml.coarse_solver(self.ml.levels[-1].A, bs[last])
-        for lvl in range(last - 1, -1, -1):
-            self.ops[lvl][2](*self.P[lvl], xs[lvl + 1], xs[lvl])
-            if self.bounds[lvl] is None:
-                _gs_backward(*self.A[lvl], xs[lvl], bs[lvl])
-            else:
-                rhs = self.r[lvl]
-                cross_residual(*self.A[lvl], *self.ranges[lvl], xs[lvl], bs[lvl], rhs)
-                _hgs_backward(*self.A[lvl], *self.ranges[lvl], xs[lvl], rhs, self.bounds[lvl])
-        return x0
+        x = np.empty_like(b)
+        _cycle(*self.arrays, b, x)
+        return x

@@ -17,6 +17,7 @@ import numba as nb
 import numpy as np
 import scipy.sparse as sp
 
+from ..buffers import ArrayPool
 from ..particles import BOUNDARY, FLUID
 
 UNKNOWN_FLUID, UNKNOWN_WALL, DIRICHLET, IGNORED = 0, 1, -1, -2
@@ -300,12 +301,17 @@ class CoarseSolve:
         except (np.linalg.LinAlgError, ValueError):
             self.inv = sl.pinv(dense)
             self.cholesky = False
+        self.inv = np.ascontiguousarray(self.inv)  # one layout for numpy's product and numba's
         self.A = A
 
-    def __call__(self, A, b):
+    def inverse(self, A):
+        """The dense inverse (or pseudo-inverse) of the coarsest matrix A, factored when new."""
         if A is not self.A:
             self.factor(A)
-        return self.inv @ b
+        return self.inv
+
+    def __call__(self, A, b):
+        return self.inverse(A) @ b
 
 
 def _coarse_solver(ml):
@@ -314,6 +320,7 @@ def _coarse_solver(ml):
     cs = CoarseSolve()
     cs.factor(ml.levels[-1].A)
     ml.coarse_solver = coarse_grid_solver(cs)
+    ml.coarse_solver.sphsim = cs  # the compiled V-cycle (multigrid.VCycle) takes its inverse
     return ml
 
 
@@ -337,6 +344,82 @@ def _hierarchy(mats, old_levels, coarse_solver=None):
         ml.coarse_solver = coarse_solver
     change_smoothers(ml, SMOOTHING["presmoother"], SMOOTHING["postsmoother"])
     return ml
+
+
+@nb.njit(cache=True, parallel=True)
+def _sparsify_count(Ap, Aj, Ax, theta, scale, keep):
+    n = Ap.size - 1
+    for i in nb.prange(n):
+        d = 0.0
+        for k in range(Ap[i], Ap[i + 1]):
+            if Aj[k] == i:
+                d = Ax[k]
+        scale[i] = np.sqrt(theta * abs(d))
+    for i in nb.prange(n):
+        c = 0
+        si = scale[i]
+        for k in range(Ap[i], Ap[i + 1]):
+            j = Aj[k]
+            c += (j == i) | (abs(Ax[k]) >= si * scale[j])
+        keep[i + 1] = c
+
+
+@nb.njit(cache=True, parallel=True)
+def _sparsify_fill(Ap, Aj, Ax, scale, Sp, Sj, Sx):
+    """Branch-free (the test drops about half the entries, unpredictably): every entry is
+    written and the slot advances only for a kept one."""
+    for i in nb.prange(Ap.size - 1):
+        q = Sp[i]
+        end = Sp[i + 1]
+        lumped = 0.0
+        dpos = q
+        si = scale[i]
+        for k in range(Ap[i], Ap[i + 1]):
+            j = Aj[k]
+            a = Ax[k]
+            diag = j == i
+            kept = diag | (abs(a) >= si * scale[j])
+            if diag:
+                dpos = q
+            if q < end:  # a dropped last entry must not write into the next row
+                Sj[q] = j
+                Sx[q] = a
+            q += kept
+            lumped += 0.0 if kept else a
+        Sx[dpos] += lumped
+
+
+def sparsify(A, theta, pool=None):
+    """The matrix the AMG hierarchy is built on and smooths with: A with each off-diagonal
+    coupling below theta sqrt(a_ii a_jj) in size (a symmetric test, so the result stays
+    symmetric) moved onto its row's diagonal, which keeps the row sums and so the weak
+    diagonal dominance and the image of the constant vector (Bienz, Falgout, Gropp, Olson &
+    Schroder 2016, "Reducing parallel communication in algebraic multigrid through
+    sparsification", SIAM J. Sci. Comput. 38(5), with the dropped entries lumped onto the
+    diagonal). CG still runs on A; the preconditioner is the V-cycle of this matrix. The SPH
+    Laplacian's couplings fall off smoothly to the kernel's edge: at theta 0.02 the dam
+    break's rows keep 10 of their 18.5 entries (docs/validation/amg.md, session 37). The
+    arrays come from `pool` (a buffers.ArrayPool) when given."""
+    from .multigrid import csr_arrays
+    n = A.shape[0]
+    Ap, Aj, Ax = csr_arrays(A)
+    scale = np.empty(n)
+    keep = np.zeros(n + 1, np.int64)
+    _sparsify_count(Ap, Aj, Ax, theta, scale, keep)
+    nnz = int(keep.sum())
+    if pool is None:
+        Sp, Sj, Sx = (np.empty(n + 1, A.indptr.dtype), np.empty(nnz, A.indices.dtype),
+                      np.empty(nnz))
+    else:
+        Sp, Sj, Sx = (pool.take("sparse_indptr", n + 1, A.indptr.dtype),
+                      pool.take("sparse_indices", nnz, A.indices.dtype),
+                      pool.take("sparse_data", nnz, np.float64))
+    np.cumsum(keep, out=Sp)
+    u = {4: np.uint32, 8: np.uint64}
+    _sparsify_fill(Ap, Aj, Ax, scale, Sp.view(u[Sp.itemsize]), Sj.view(u[Sj.itemsize]), Sx)
+    S = sp.csr_matrix((Sx, Sj, Sp), shape=A.shape, copy=False)
+    S.has_sorted_indices = A.has_sorted_indices
+    return S
 
 
 class SolveFailed(RuntimeError):
@@ -377,6 +460,8 @@ class PressureSolver:
         self.kind = opts.amg
         self.blocks = opts.smoother_blocks
         self.rtol = opts.rtol
+        self.sparsify = opts.sparsify
+        self.pool = ArrayPool()
         self.maxiter = opts.max_iterations
         self.policy = opts.rebuild
         self.factor = opts.rebuild_factor
@@ -510,18 +595,24 @@ class PressureSolver:
         """x with A x = b to the relative tolerance; raises SolveFailed."""
         st = self.stats
         refreshed = False
+        S = A
+        if self.sparsify > 0 and self.kind != "none":
+            import time
+            t0 = time.perf_counter()
+            S = sparsify(A, self.sparsify, self.pool)
+            st["setup_time"] += time.perf_counter() - t0
         if self.M is None or self.age >= self.every or self.setup_failed or \
-                self.ml is not None and self.ml.levels[0].A.shape != A.shape:
-            self._build(A)
+                self.ml is not None and self.ml.levels[0].A.shape != S.shape:
+            self._build(S)
         elif self.refresh and self.ml is not None and self.slowed and self._refresh_due():
-            self._refresh(A)
+            self._refresh(S)
             refreshed = True
-        elif self.fine_update and self.current is not None and self.current.levels[0].A is not A:
-            self._update_fine(A)
+        elif self.fine_update and self.current is not None and self.current.levels[0].A is not S:
+            self._update_fine(S)
         x, info, its = self._cg(A, b, x0, self.M, self.maxiter)
         fresh = self.age == 0
         if info != 0 and not fresh:
-            self._build(A)
+            self._build(S)
             x, info, its = self._cg(A, b, x0, self.M, self.maxiter)
             fresh = True
         if info != 0 and self.kind != "none":

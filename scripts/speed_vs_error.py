@@ -300,6 +300,29 @@ NOTES = [  # what the rows' dates alone do not say; kept here so a re-run keeps 
     "0.52% against 2.36% at the first gauge; sway 8.1x / 12.1x at omega' 0.75, 7.6x / 7.3x at"
     " 1.25. The dam break's two runs at dx 0.01 advanced in turns in one process "
     "(wcsph_profile.md) gave 1.06x and 0.85x: parity, not the 3x of issues 4 and 6.",
+    "Session 37 (2026-12-22 03:17 - 03:23 UTC, alone on the cores): the dam_break rows of both "
+    "schemes (`--only dam_break --again`), then every other ISPH row (`--only hydrostatic "
+    "wave_tank sway_0.75 sway_1.25 --scheme isph --again`), with the session's pressure solve "
+    "(amg.md, session 37: CG and the V-cycle in one compiled call, and the AMG hierarchy built "
+    "on the system with its couplings below 0.02 sqrt(a_ii a_jj) lumped onto the diagonal, "
+    "`solver.isph.sparsify`; CG still solves the system itself to rtol 1e-6). ISPH against "
+    "WCSPH on the dam break, rows of this session minutes apart: 1.13x / 0.98x / 1.16x at dx "
+    "0.04 / 0.02 / 0.01 (session 36: 0.68x / 1.17x / 1.06x), at the same front errors to the "
+    "digits shown: parity still, not the 3x of issues 4 and 6. The ISPH dam_break 0.01 row's "
+    "604 MB peak memory against 325 MB in session 36 is not the solver's: the same run by "
+    "`sphsim run cases/dam_break.yaml --set solver.scheme=isph --set solver.dx=0.01` peaked at "
+    "291 MB, and at 302 MB with `--set solver.isph.sparsify=0`. The wave tank's first-gauge "
+    "error moved with the solve: 25.79 / 4.55 / 0.52% -> 26.97 / 5.98 / 1.44% at dx 0.04 / "
+    "0.02 / 0.01. At dx 0.02 this is the tolerance, not the sparsified hierarchy: `sphsim run "
+    "cases/wave_tank.yaml` with this table's wave_tank overrides and `--set solver.scheme=isph "
+    "--set solver.dx=0.02` gives -4.55% with `solver.isph.sparsify=0` (the session-36 row to the "
+    "digits), -5.98% with 0.02, and with `solver.isph.rtol=1e-8` -6.41% (sparsify 0) and -6.07% "
+    "(0.02): CG's stopping error at rtol 1e-6 moves that gauge by up to 1.9 points, and the "
+    "sparsified hierarchy's result at 1e-6 is the nearer of the two to the tighter solves. "
+    "ISPH against WCSPH on the wave tank (WCSPH rows of session 36, 1.5 h earlier): 5.6x / "
+    "10.0x / 14.9x, with a larger first-gauge error than WCSPH at dx 0.04 and 0.02 (26.97 "
+    "against 10.78%, 5.98 against 3.82%) and a smaller one at 0.01 (1.44 against 2.36%). "
+    "Sway: the same a' and b' as session 36 to the digits shown, the rows 12-27% shorter.",
 ]
 
 

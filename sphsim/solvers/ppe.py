@@ -11,6 +11,7 @@ the right-hand side (their value times A_ij), not written as identity rows.
 
 from __future__ import annotations
 
+import time
 import warnings
 
 import numba as nb
@@ -489,8 +490,6 @@ class PressureSolver:
                       "solves": 0, "fine_updates": 0}
 
     def _build(self, A):
-        import time
-
         import pyamg
         t0 = time.perf_counter()
         ml = None
@@ -529,8 +528,6 @@ class PressureSolver:
         at a quarter to a half of a rebuild's cost (6 against 23 ms there, 21 against 37 ms at
         dx = 0.01 m; docs/validation/amg.md). The V-cycle stays symmetric (R = P^T, symmetric
         A_l, the same smoothers)."""
-        import time
-
         from .galerkin import galerkin_product
         t0 = time.perf_counter()
         mats = [A]
@@ -557,8 +554,6 @@ class PressureSolver:
         Galerkin refresh, gave 12.3 CG iterations a step against 11.4 with a refresh before
         every solve (amg.md, session 19). The cycle stays symmetric (R = P^T, symmetric
         levels, the same smoothers)."""
-        import time
-
         t0 = time.perf_counter()
         base = self.current
         ml = _hierarchy([A] + [L.A for L in base.levels[1:]], base.levels, base.coarse_solver)
@@ -582,8 +577,6 @@ class PressureSolver:
         return max(self.ref_rate, self.ref_excess) >= REFRESH_ITERATIONS
 
     def _cg(self, A, b, x0, M, maxiter):
-        import time
-
         from .cg import cg
         t0 = time.perf_counter()
         x, info, its = cg(A, b, x0, M, self.rtol, maxiter)
@@ -597,7 +590,6 @@ class PressureSolver:
         refreshed = False
         S = A
         if self.sparsify > 0 and self.kind != "none":
-            import time
             t0 = time.perf_counter()
             S = sparsify(A, self.sparsify, self.pool)
             st["setup_time"] += time.perf_counter() - t0
@@ -620,8 +612,10 @@ class PressureSolver:
             x, info, its2 = self._cg(A, b, x0, _jacobi(A), 4 * self.maxiter)
             its += its2
             self.M = None
+        t0 = time.perf_counter()
         bn = float(np.linalg.norm(b))
-        res = float(np.linalg.norm(b - A @ x)) / bn if bn > 0 else 0.0
+        res = float(np.linalg.norm(b - _product(A, x))) / bn if bn > 0 else 0.0
+        st["solve_time"] += time.perf_counter() - t0  # the check is the solve's cost too
         st["iterations"], st["residual"] = its, res
         st["total_iterations"] += its
         st["solves"] += 1
@@ -697,6 +691,15 @@ def vcycle(ml, blocks: int = 1, reuse=None):
         return x
 
     return spla.LinearOperator(A.shape, matvec=apply, dtype=A.dtype)
+
+
+def _product(A, x):
+    """A x with multigrid's compiled CSR product (on all threads for large systems)."""
+    from . import multigrid
+    out = np.empty(A.shape[0])
+    mv = multigrid._matvec_p if A.shape[0] >= multigrid.PARALLEL_ROWS else multigrid._matvec_s
+    mv(*multigrid.csr_arrays(A), np.ascontiguousarray(x, dtype=np.float64), out)
+    return out
 
 
 def _jacobi(A):

@@ -57,6 +57,12 @@ solver:
     # -2.4% (-0.2% without), decay 1.3% per wave length (2.4%), K_r 0.004 (0.017)
     # (docs/validation/waves.md, session 12). WCSPH ignores it.
     density_invariant: 0.1
+    # CG to 1e-7 of |b| (the default 1e-6 is enough for the dam break and the sway): at 1e-6
+    # the solve's stopping error moved the first gauge's height by 1-1.9 points at dx = 0.04,
+    # 0.02 and 0.01, one way with one AMG hierarchy and the other way with another; at 1e-7
+    # both are within 0.2 points of the answer at 1e-8 (-26.8, -6.0, -0.5%), for 3-6% more
+    # wall time (docs/validation/waves.md, session 37)
+    rtol: 1.0e-7
 probes:
   gauges: [1.1, 1.855, 2.61, 3.365, 4.12, 4.875, 5.63, 6.385, 7.14, 7.518]
   points: [[2.61, 0.35], [2.61, 0.15]]

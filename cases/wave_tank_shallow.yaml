@@ -45,6 +45,9 @@ solver:
     # -4.8% (-4.3% without), decay 4.9% per wave length (6.9%), K_r 0.047 (0.074)
     # (docs/validation/waves.md, session 12; cases/wave_tank.yaml). WCSPH ignores it.
     density_invariant: 0.1
+    # CG to 1e-7 of |b|: at the default 1e-6 the first gauge read +0.16% at dx = 0.02 against
+    # -0.35% at 1e-7 and 1e-8 (12 s runs; docs/validation/waves.md, session 37)
+    rtol: 1.0e-7
 probes:
   # first gauge 1.2 m: two depths from the paddle's mean position at every dx the case takes
   # (0.12 m at dx = 0.02; at 1.1 m postprocess skipped it as 1.96 depths off)

@@ -130,6 +130,17 @@ NOTES = [  # what the table alone does not say; kept here so a re-run keeps it
     "1e6 particles (no bend), the memory 309 bytes a particle at 1e6 (290 in session 19: the "
     "loop's per-particle arrays, V and p / rho^2 since session 35, the body force's (p - p_h)"
     " / rho^2 now).",
+    "Session 37 (2026-12-22 03:52-03:53 UTC, `--schemes isph`, alone; the WCSPH rows are "
+    "session 36's): ISPH with the pressure solve of sessions 35-37 (faster sums, "
+    "isph_profile.md; CG and the V-cycle in one compiled call and the AMG hierarchy on a "
+    "sparsified copy of the system, amg.md, session 37): 0.98-1.23 us a particle-step from 1e4 "
+    "to 1e6 particles (session 20: 1.43-2.34), and flat from 1e5 on (1.00, 0.984, 0.986 at "
+    "1e5, 3e5, 1e6 against session 20's +25% from 1e5 to 1e6). Which change straightened it "
+    "was not measured; a suspect is the sparsified finest level the V-cycle streams, 10 of "
+    "the 18.5 entries a row on the dam break (session 20 found the solve's growth there). The "
+    "solve is 26-28% of the step at every size, CG 7.3-7.9 iterations a step; the memory 2,797 "
+    "bytes a particle at 1e6 (3,123 in session 20). Rows from other sessions' machine speeds: "
+    "the ratio to session 20 mixes the code's gain with the machine's.",
 ]
 
 

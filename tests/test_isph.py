@@ -428,17 +428,26 @@ def test_galerkin_products_are_scipys_to_the_bit(system, amg):
     np.testing.assert_array_equal(got.indices, ref.indices)
 
 
-def test_cg_is_scipys_to_the_bit(system):
+@pytest.mark.parametrize("parallel_rows", [None, 1])
+def test_cg_is_scipys_to_the_bit(system, parallel_rows, monkeypatch):
     """solvers.cg.cg gives scipy.sparse.linalg.cg's iterate and iteration count to the bit,
-    with the V-cycle and with Jacobi, from zero and from a warm start, and says when it ran
-    out of iterations."""
+    with the V-cycle (its compiled loop) and with Jacobi (scipy's), from zero and from a warm
+    start, and says when it ran out of iterations; also with every level's products on all
+    threads and every level's sweeps in two blocks (PARALLEL_ROWS lowered to 1), the compiled
+    cycle's other branches."""
     import scipy.sparse.linalg as spla
 
+    from sphsim.solvers import multigrid as mg
     from sphsim.solvers.cg import cg
+    if parallel_rows is not None:
+        monkeypatch.setattr(mg, "PARALLEL_ROWS", parallel_rows)
     s, parts, code = system
     A, b = _assemble(s, parts, code, 0.0, -9810.0, np.zeros(parts.n))
     ps = _pressure_solver("solver.isph.amg=ruge_stuben")
     ps._build(A)
+    cyc = ps.M.cycle
+    assert cyc.par.all() == (parallel_rows == 1)
+    assert all(bd is not None for bd in cyc.bounds[:-1]) == (parallel_rows == 1)
     d = A.diagonal()
     jacobi = spla.LinearOperator(A.shape, matvec=lambda r: r / d, dtype=float)
     warm = np.random.default_rng(7).standard_normal(parts.n) * np.abs(b).max() / 1e3

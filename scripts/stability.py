@@ -65,6 +65,30 @@ def wall_plot(outdir: Path, size: str, path: Path) -> bool:
     return True
 
 
+NOTES = [  # what the rows alone do not say; kept here so a re-run keeps it
+    "Session 37 (2026-12-22): the ISPH rows re-run at 03:55-04:03 UTC with the session's "
+    "pressure solve (the AMG hierarchy on a sparsified copy of the system, "
+    "`solver.isph.sparsify` 0.02, and the wave cases' `solver.isph.rtol: 1.0e-7`; amg.md and "
+    "waves.md, session 37). steep_waves and steep_waves_df then failed on penetration: one "
+    "fluid particle about a spacing behind the piston's face at y = 0.54 m (the crest's height "
+    "there) from t = 9 s to the end (steep_waves; steep_waves_df from 13 s). A crest running "
+    "up the face carries p = 0 at its surface, so the advancing face meets no pressure, and a "
+    "particle that falls behind it stays trapped among the piston's particles. The same "
+    "steep_waves run passed with either change alone (`sphsim run cases/wave_tank.yaml --set "
+    "wavemaker.wave_height=0.0937 --set solver.dx=0.02 --set solver.end_time=30 --set "
+    "output.snapshot_interval=1 --set solver.scheme=isph` with `--set "
+    "solver.isph.sparsify=0`, or with `--set solver.isph.rtol=1e-6`): a marginal event, which "
+    "the sparsified hierarchy at rtol 1e-7 happened to trigger. ISPH's last-resort wall "
+    "safeguard (terms/reflection.py), which put particles back out of the fixed walls only, now "
+    "puts one behind the piston's face back in front of it at the piston's speed, counted in "
+    "the time series' particles_reflected. With it the steep_waves run (the command above) "
+    "passes, with 2 particles put back (t = 8.09 and 8.15 s). The ISPH wave rows were re-run "
+    "with it at 04:07-04:11 UTC: all pass, with particles_reflected 2 (steep_waves), 1 "
+    "(steep_waves_di), 4 (steep_waves_df), 0 (short_waves, coarsest_waves) at the end of the "
+    "run, particles put back in 30 periods of steep waves, not a run leaning on it.",
+]
+
+
 def write_md(rows, size, path, argv, reassessed=None):
     last = f"last call `python scripts/stability.py {' '.join(argv)}`"
     if reassessed:  # keep the last run's call, say when the rows were judged again
@@ -103,6 +127,8 @@ def write_md(rows, size, path, argv, reassessed=None):
                      f"{r.get('steps', '-')} | {r['wall_s']:.1f} | {r['expect']} | "
                      f"{r['outcome']} | {'pass' if r['passed'] else '**FAIL**'} | {crit} | "
                      f"{r.get('measured', '')} |")
+    if size == "full":
+        lines += ["", "## Notes", ""] + [x for n in NOTES for x in ("- " + n,)]
     lines += ["", "## Cases", ""]
     for hc in HARD_CASES:
         sets = hc.full if size == "full" else hc.small

@@ -67,7 +67,7 @@ from ..terms.boundary_force import make_boundary_forces_renormalised
 from ..terms.collision import collision_control
 from ..terms.free_surface import dry_walls, make_free_surface, near_surface
 from ..terms.prediction import make_predict
-from ..terms.reflection import reflect_out_of_solids
+from ..terms.reflection import reflect_from_piston, reflect_out_of_solids
 from ..terms.renormalisation import divergence, gradient
 from ..terms.shifting import make_shifting
 from ..terms.wall_adami2012 import make_wall_pressure
@@ -162,6 +162,8 @@ class ISPH:
         self.timers = {k: 0.0 for k in ("neighbours", "free_surface", "shifting", "predict",
                                         "assembly", "amg_setup", "solve", "correct", "rest")}
         self.solids = np.array(scene.solid_boxes, dtype=float).reshape(-1, 4)
+        wm = scene.wavemaker
+        self.piston = None if wm is None else (wm.x, wm.kinematics())
         self.n_reflected = 0
         self.stepped = False
         self.v_start = float(np.sqrt(self.g * case.fluid_depth))
@@ -349,6 +351,10 @@ class ISPH:
         if self.solids.shape[0]:
             self.n_reflected += reflect_out_of_solids(x, y, un, vn, kind, self.solids,
                                                       0.1 * self.dx)
+        if self.piston is not None:
+            d, vel, _ = self.piston[1](state.t + dt)
+            self.n_reflected += reflect_from_piston(x, un, kind, self.piston[0] + d[0], vel[0],
+                                                    0.1 * self.dx)
         parts.u1[:] = u
         parts.v1[:] = v
         u[fluid] = un[fluid]

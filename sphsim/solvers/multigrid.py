@@ -179,6 +179,15 @@ def csr_arrays(M):
             M.data)
 
 
+def product(A, x):
+    """A x for a CSR matrix with the compiled product above (the same sums as scipy's), on all
+    threads from PARALLEL_ROWS rows up."""
+    out = np.empty(A.shape[0])
+    mv = _matvec_p if A.shape[0] >= PARALLEL_ROWS else _matvec_s
+    mv(*csr_arrays(A), np.ascontiguousarray(x, dtype=np.float64), out)
+    return out
+
+
 _residual_s, _matvec_s, _add_matvec_s = _SERIAL
 _residual_p, _matvec_p, _add_matvec_p = _PARALLEL
 

@@ -20,6 +20,7 @@ import scipy.sparse as sp
 
 from ..buffers import ArrayPool
 from ..particles import BOUNDARY, FLUID
+from .multigrid import csr_arrays, product
 
 UNKNOWN_FLUID, UNKNOWN_WALL, DIRICHLET, IGNORED = 0, 1, -1, -2
 
@@ -401,7 +402,6 @@ def sparsify(A, theta, pool=None):
     Laplacian's couplings fall off smoothly to the kernel's edge: at theta 0.02 the dam
     break's rows keep 10 of their 18.5 entries (docs/validation/amg.md, session 37). The
     arrays come from `pool` (a buffers.ArrayPool) when given."""
-    from .multigrid import csr_arrays
     n = A.shape[0]
     Ap, Aj, Ax = csr_arrays(A)
     scale = np.empty(n)
@@ -614,7 +614,7 @@ class PressureSolver:
             self.M = None
         t0 = time.perf_counter()
         bn = float(np.linalg.norm(b))
-        res = float(np.linalg.norm(b - _product(A, x))) / bn if bn > 0 else 0.0
+        res = float(np.linalg.norm(b - product(A, x))) / bn if bn > 0 else 0.0
         st["solve_time"] += time.perf_counter() - t0  # the check is the solve's cost too
         st["iterations"], st["residual"] = its, res
         st["total_iterations"] += its
@@ -691,15 +691,6 @@ def vcycle(ml, blocks: int = 1, reuse=None):
         return x
 
     return spla.LinearOperator(A.shape, matvec=apply, dtype=A.dtype)
-
-
-def _product(A, x):
-    """A x with multigrid's compiled CSR product (on all threads for large systems)."""
-    from . import multigrid
-    out = np.empty(A.shape[0])
-    mv = multigrid._matvec_p if A.shape[0] >= multigrid.PARALLEL_ROWS else multigrid._matvec_s
-    mv(*multigrid.csr_arrays(A), np.ascontiguousarray(x, dtype=np.float64), out)
-    return out
 
 
 def _jacobi(A):

@@ -321,7 +321,6 @@ class VCycle:
         self.fine_ranges = r0
         self.coarse = self._coarse_part(reuse)
         self.arrays = (np.asarray(self.n, np.int64), self.par, *a0, *r0, *self.coarse)
-        self.xb = np.empty(self.n[0])
 
     def _same_coarse(self, other) -> bool:
         a, b = other.ml.levels, self.ml.levels

@@ -318,10 +318,13 @@ NOTES = [  # what the rows' dates alone do not say; kept here so a re-run keeps 
     "within 0.2 points but one case), so cases/wave_tank.yaml now sets "
     "`solver.isph.rtol: 1.0e-7` and the wave_tank ISPH rows were run again with it at "
     "03:40 UTC (`--only wave_tank --scheme isph --again`): 26.83 / 5.90 / 0.53% in 3.1 / "
-    "12.9 / 67.2 s. ISPH against WCSPH on the wave tank (the WCSPH rows of session 36, about "
-    "2 h earlier): 5.8x / 10.1x / 14.6x, with a larger first-gauge error than WCSPH at dx 0.04 "
-    "and 0.02 (26.83 against 10.78%, 5.90 against 3.82%) and a smaller one at 0.01 (0.53 "
-    "against 2.36%). "
+    "12.9 / 67.2 s. The WCSPH wave_tank rows at dx 0.04 and 0.02 were run again at 05:01-05:03 "
+    "UTC, then the ISPH ones (`--only wave_tank --scheme wcsph --dx 0.04 0.02 --again`, the "
+    "same with `--scheme isph`; the ISPH 0.04 row once more, its first run having compiled the "
+    "solver's loops after an edit: 5.5 s, then 2.9): ISPH against WCSPH 5.7x at dx 0.04 and "
+    "7.7x at 0.02, minutes apart, and 14.6x at 0.01 against session 36's WCSPH row (about 2 h "
+    "earlier). ISPH's first-gauge error is larger than WCSPH's at dx 0.04 and 0.02 (26.83 "
+    "against 10.78%, 5.90 against 3.82%), smaller at 0.01 (0.53 against 2.36%). "
     "Sway: the same a' and b' as session 36 to the digits shown, the rows 12-27% shorter.",
 ]
 

@@ -10,7 +10,7 @@ import numba as nb
 import numpy as np
 
 from . import multigrid
-from .multigrid import _cycle, _matvec_p, _matvec_s, csr_arrays
+from .multigrid import _cycle, csr_arrays, matvec
 
 
 @nb.njit(cache=True)
@@ -29,10 +29,7 @@ def _pcg(Ap, Aj, Ax, par, b, x, atol, maxiter, arrays):
             nonzero = True
             break
     if nonzero:
-        if par:
-            _matvec_p(Ap, Aj, Ax, x, q)
-        else:
-            _matvec_s(Ap, Aj, Ax, x, q)
+        matvec(par, Ap, Aj, Ax, x, q)
         for i in range(n):
             r[i] = b[i] - q[i]
     else:
@@ -49,10 +46,7 @@ def _pcg(Ap, Aj, Ax, par, b, x, atol, maxiter, arrays):
                 p[i] = p[i] * beta + z[i]
         else:
             p[:] = z
-        if par:
-            _matvec_p(Ap, Aj, Ax, p, q)
-        else:
-            _matvec_s(Ap, Aj, Ax, p, q)
+        matvec(par, Ap, Aj, Ax, p, q)
         alpha = rho / np.dot(p, q)
         for i in range(n):
             x[i] += alpha * p[i]

@@ -183,13 +183,22 @@ def product(A, x):
     """A x for a CSR matrix with the compiled product above (the same sums as scipy's), on all
     threads from PARALLEL_ROWS rows up."""
     out = np.empty(A.shape[0])
-    mv = _matvec_p if A.shape[0] >= PARALLEL_ROWS else _matvec_s
-    mv(*csr_arrays(A), np.ascontiguousarray(x, dtype=np.float64), out)
+    matvec(A.shape[0] >= PARALLEL_ROWS, *csr_arrays(A),
+           np.ascontiguousarray(x, dtype=np.float64), out)
     return out
 
 
 _residual_s, _matvec_s, _add_matvec_s = _SERIAL
 _residual_p, _matvec_p, _add_matvec_p = _PARALLEL
+
+
+@nb.njit(cache=True)
+def matvec(par, Mp, Mj, Mx, v, out):
+    """out = M v, on all threads when `par`."""
+    if par:
+        _matvec_p(Mp, Mj, Mx, v, out)
+    else:
+        _matvec_s(Mp, Mj, Mx, v, out)
 
 
 @nb.njit(cache=True)
@@ -262,9 +271,10 @@ def _cycle(n, par, A0p, A0j, A0x, f0, l0, cAp, cAj, cAx, cf, cl, aoff, Rp, Rj, R
 
 
 def _pack(mats):
-    """One CSR matrix of the given list: the row pointers (uint64, each shifted to its matrix's
-    place in the joint column and value arrays) one after another, each n_k + 1 long, with the
-    start of each; the columns as uint32, the values as float64, joined."""
+    """The CSR matrices of the list in joint arrays: their row pointers (uint64, each shifted
+    to its matrix's place in the joint column and value arrays) one after another, each
+    n_k + 1 long, with the start of each; their columns as uint32 and values as float64,
+    joined."""
     ptrs, cols, vals, starts = [], [], [], []
     nz = row = 0
     for M in mats:

@@ -63,6 +63,14 @@ solver:
     # both are within 0.2 points of the answer at 1e-8 (-26.8, -6.0, -0.5%), for 3-6% more
     # wall time (docs/validation/waves.md, session 37)
     rtol: 1.0e-7
+    # Collision control between the water and the walls only (solver.isph.collision.pairs):
+    # waves do not collide, and the inelastic loss of the approach velocity of fluid pairs
+    # closer than 0.8 dx damped the coarse waves: first gauge -6.0% against
+    # -26.8% with all pairs at dx = 0.04, -1.9% against -5.9% at 0.02, -0.6% against -0.5% at
+    # 0.01 (8 s runs). Without any, -12.3 / -2.9 / -1.3%, and the wall safeguard put 140-530
+    # particles back out of the walls in each ISPH wave case of the stability suite
+    # (docs/validation/waves.md, session 38)
+    collision: {pairs: walls}
 probes:
   gauges: [1.1, 1.855, 2.61, 3.365, 4.12, 4.875, 5.63, 6.385, 7.14, 7.518]
   points: [[2.61, 0.35], [2.61, 0.15]]

@@ -48,6 +48,10 @@ solver:
     # CG to 1e-7 of |b|: at the default 1e-6 the first gauge read +0.16% at dx = 0.02 against
     # -0.35% at 1e-7 and 1e-8 (12 s runs; docs/validation/waves.md, session 37)
     rtol: 1.0e-7
+    # Collision control between the water and the walls only, as in cases/wave_tank.yaml:
+    # first gauge -1.9% against -1.8% with all pairs at dx = 0.04, -0.4% against -0.4% at 0.02
+    # (12 s runs; without any, +0.1% and +0.4%; docs/validation/waves.md, session 38)
+    collision: {pairs: walls}
 probes:
   # first gauge 1.2 m: two depths from the paddle's mean position at every dx the case takes
   # (0.12 m at dx = 0.02; at 1.1 m postprocess skipped it as 1.96 depths off)

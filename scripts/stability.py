@@ -86,6 +86,16 @@ NOTES = [  # what the rows alone do not say; kept here so a re-run keeps it
     "with it at 04:07-04:11 UTC: all pass, with particles_reflected 2 (steep_waves), 1 "
     "(steep_waves_di), 4 (steep_waves_df), 0 (short_waves, coarsest_waves) at the end of the "
     "run, particles put back in 30 periods of steep waves, not a run leaning on it.",
+    "Session 38 (2026-12-24): the ISPH wave rows re-run at 11:23-11:40 UTC (one numba thread, "
+    "beside the two one-thread workers of a sway sweep, so their wall times are 4 times "
+    "session 37's; written to a scratch copy of this file with `--doc` and merged here) with "
+    "the wave cases' collision control of fluid-wall pairs only (`solver.isph.collision.pairs: "
+    "walls`; waves.md, session 38), which lifted the coarse waves' height (first gauge -6.0% "
+    "against -26.8% at dx 0.04). All pass; the wall safeguard put back 0 (steep_waves), 0 "
+    "(steep_waves_di), 1 (steep_waves_df), 1 (short_waves) and 0 (coarsest_waves) particles. "
+    "Without any collision control (`collision: {enabled: false}`, the first trial) they "
+    "passed too, but only because the safeguard put back 412, 332, 528, 141 and 6: the "
+    "fluid-wall part of collision control is what keeps the water off the walls.",
 ]
 
 

@@ -192,6 +192,9 @@ class Collision(_Model):
     distance: Annotated[Float, Field(gt=0, le=1)] = _f(
         0.8, "dx", "collision distance / dx (at 0.5 a dam-break front particle crept into the "
                    "tank corner at dx = 0.02 m)")
+    pairs: Literal["all", "walls"] = _f(
+        "all", "", "which pairs: fluid-fluid and fluid-wall (all), or fluid-wall only (walls: "
+                   "keeps the fluid off the walls without damping the water's own motion)")
 
 
 class ISPH(_Model):

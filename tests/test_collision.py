@@ -12,7 +12,7 @@ from sphsim.terms.collision import collision_control
 DX = 0.01
 
 
-def _apply(xy, uv, kind, dist=0.5 * DX):
+def _apply(xy, uv, kind, dist=0.5 * DX, fluid_pairs=True):
     """Every particle a neighbour of every other (a full pair list)."""
     n = len(xy)
     x, y = (np.array([p[i] for p in xy], float) for i in (0, 1))
@@ -20,7 +20,7 @@ def _apply(xy, uv, kind, dist=0.5 * DX):
     start = np.arange(n + 1, dtype=np.int64) * (n - 1)
     jj = np.array([j for i in range(n) for j in range(n) if j != i], np.int64)
     du, dv = np.zeros(n), np.zeros(n)
-    collision_control(x, y, u, v, np.array(kind, np.int8), start, jj, dist, du, dv)
+    collision_control(x, y, u, v, np.array(kind, np.int8), start, jj, dist, du, dv, fluid_pairs)
     return u + du, v + dv
 
 
@@ -50,3 +50,16 @@ def test_separating_or_distant_pairs_and_walls():
     u, v = _apply([(0, 0.4 * DX), (0, 0)], [(0.7, -2.0), (0, 0)], [FLUID, BOUNDARY])
     assert v[0] == pytest.approx(0.0, abs=1e-12) and u[0] == pytest.approx(0.7)
     assert u[1] == 0 and v[1] == 0
+
+
+def test_walls_only_leaves_fluid_pairs_alone_and_still_stops_the_fluid_at_a_wall():
+    """collision.pairs = walls (the wave cases): an approaching fluid pair keeps its velocities,
+    a fluid particle moving into a wall particle still loses its normal velocity."""
+    u, v = _apply([(0, 0), (0.4 * DX, 0)], [(1, 0.2), (-1, 0)], [FLUID, FLUID],
+                  fluid_pairs=False)
+    np.testing.assert_array_equal(u, [1, -1])
+    np.testing.assert_array_equal(v, [0.2, 0])
+    u, v = _apply([(0, 0.4 * DX), (0, 0), (0.45 * DX, 0.4 * DX)], [(0.7, -2.0), (0, 0), (-1, 0)],
+                  [FLUID, BOUNDARY, FLUID], fluid_pairs=False)
+    assert v[0] == pytest.approx(0.0, abs=1e-12)  # the wall stops it
+    assert u[0] == pytest.approx(0.7) and u[2] == pytest.approx(-1.0)  # the pair is left alone

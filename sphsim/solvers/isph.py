@@ -337,7 +337,8 @@ class ISPH:
             du = np.empty(n)
             dv = np.empty(n)
             collision_control(x, y, np.where(fluid, un, u), np.where(fluid, vn, v), kind,
-                              pr.start, pr.j, o.collision.distance * self.dx, du, dv)
+                              pr.start, pr.j, o.collision.distance * self.dx, du, dv,
+                              o.collision.pairs == "all")
             un += du
             vn += dv
         if self.forces:

@@ -2,7 +2,10 @@
 than a set distance while still approaching loses its relative normal velocity as in a
 perfectly inelastic collision of equal masses (each particle takes half); a fluid particle
 approaching a wall particle loses all of it. Velocities are changed only along the line of
-centres, so tangential motion and the pair's momentum are kept."""
+centres, so tangential motion and the pair's momentum are kept. With `fluid_pairs` false only
+the fluid-wall pairs are controlled: the fluid is kept off the walls, and the water's own motion
+(waves, whose particles come within the distance of one another without colliding) is not
+damped (docs/validation/waves.md, session 38)."""
 
 import numba as nb
 
@@ -10,7 +13,7 @@ from ..particles import BOUNDARY, FLUID
 
 
 @nb.njit(cache=True, parallel=True)
-def collision_control(x, y, u, v, kind, start, jj, dist, du, dv):
+def collision_control(x, y, u, v, kind, start, jj, dist, du, dv, fluid_pairs=True):
     """Velocity changes (du, dv) of the fluid particles, over the pairs (start, jj) of
     neighbours.pair_list (dist < 2h); returns nothing, changes nothing else."""
     d2 = dist * dist
@@ -23,7 +26,7 @@ def collision_control(x, y, u, v, kind, start, jj, dist, du, dv):
         b = 0.0
         for k in range(start[i], start[i + 1]):
             j = jj[k]
-            if kind[j] != FLUID and kind[j] != BOUNDARY:
+            if kind[j] != BOUNDARY and (kind[j] != FLUID or not fluid_pairs):
                 continue
             dx = x[i] - x[j]
             dy = y[i] - y[j]

@@ -183,7 +183,12 @@ def waves(scheme="wcsph", dxs=("0.02", "0.01"), doc="wave_tank.md", made="`make 
 ISPH_DI_NOTE = (" ISPH rows with no date in the measured column ran before the wave cases set "
                 "the density-invariant weight 0.1 (solver.isph.density_invariant; waves.md, "
                 "session 12): divergence-free source alone, reproduced with `--set "
-                "solver.isph.density_invariant=0`.")
+                "solver.isph.density_invariant=0`. The dx 0.01 row of 2026-12-24 is the first "
+                "with the wave cases' collision control of fluid-wall pairs only "
+                "(solver.isph.collision.pairs: walls; waves.md, session 38), run beside a sway "
+                "sweep on both cores: its wall time is not a speed figure (the row it replaced, "
+                "with all pairs, read -0.6%, 0.8% and 0.017 in 182 s alone). The dx 0.005 row "
+                "was made with collision control on all pairs.")
 
 WCSPH_FLOOR_NOTE = (" WCSPH rows with no date in the measured column ran before the mirror "
                     "wall pressure floor and the |W| weights of the wall extrapolation "

@@ -326,6 +326,19 @@ NOTES = [  # what the rows' dates alone do not say; kept here so a re-run keeps 
     "earlier). ISPH's first-gauge error is larger than WCSPH's at dx 0.04 and 0.02 (26.83 "
     "against 10.78%, 5.90 against 3.82%), smaller at 0.01 (0.53 against 2.36%). "
     "Sway: the same a' and b' as session 36 to the digits shown, the rows 12-27% shorter.",
+    "Session 38 (2026-12-24 12:11 - 12:19 UTC, alone on the cores): the wave_tank rows of "
+    "WCSPH at dx 0.04 and 0.02, then every ISPH wave_tank row (`--only wave_tank --scheme "
+    "wcsph --dx 0.04 0.02 --again`, then `--only wave_tank --scheme isph --again`), ISPH with "
+    "the wave cases' collision control of fluid-wall pairs only (`solver.isph.collision.pairs: "
+    "walls`; waves.md, session 38: the fluid-fluid part damped the coarse waves). ISPH's "
+    "first-gauge error is now below WCSPH's at every dx: 6.04 / 1.90 / 0.64% at dx 0.04 / 0.02 "
+    "/ 0.01 (26.83 / 5.90 / 0.53% before), against WCSPH's 10.78 / 3.82 / 2.36% (the same to "
+    "the digits shown as session 37's). ISPH against WCSPH in wall time, rows minutes apart: "
+    "5.6x at dx 0.04, 7.2x at 0.02; at 0.01 the WCSPH row is session 36's and the machine ran "
+    "about twice as slow today (WCSPH at 0.02: 187.2 s against 99.0 s in session 37, ISPH at "
+    "0.01 146.3 s against 67.2 s, while `sphsim bench --threads 2` read 194 steps/s at 10:20 "
+    "and at 12:19), so no ratio is given there. On the wave tank the issue-4 target (3x at "
+    "equal or smaller error) now holds at dx 0.04 and 0.02 by same-session rows.",
 ]
 
 

@@ -188,7 +188,9 @@ ISPH_DI_NOTE = (" ISPH rows with no date in the measured column ran before the w
                 "(solver.isph.collision.pairs: walls; waves.md, session 38), run beside a sway "
                 "sweep on both cores: its wall time is not a speed figure (the row it replaced, "
                 "with all pairs, read -0.6%, 0.8% and 0.017 in 182 s alone). The dx 0.005 row "
-                "was made with collision control on all pairs.")
+                "of the same day ran alone with it: -1.1%, -0.0%, 0.020 against -1.3%, -0.0%, "
+                "0.019 with all pairs (746 s then; the machine ran 1.6-2 times slower on "
+                "2026-12-24 than on 2026-12-22, speed_vs_error.md, session 38).")
 
 WCSPH_FLOOR_NOTE = (" WCSPH rows with no date in the measured column ran before the mirror "
                     "wall pressure floor and the |W| weights of the wall extrapolation "
